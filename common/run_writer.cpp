@@ -29,8 +29,11 @@ RunWriter::RunWriter(const std::string& path, const Simulation& sim)
     : path_(path), partial_(path + ".partial"), grid_(sim.grid()), names_(series_names()) {
   for (const auto& region : sim.fluid().region_names()) names_.push_back("volume_" + region);
   if (sim.solid().present())
+  {
     for (const char* n : {"solid_volume", "solid_volume_change", "solid_max_velocity_inside", "solid_max_stress"})
       names_.push_back(n);
+    for (const auto& n : sim.solid().extra_diagnostic_names()) names_.push_back("solid_" + n);
+  }
   series_.resize(names_.size());
   file_ = std::make_unique<Hdf5File>(partial_, Hdf5File::Mode::create);
   Hdf5Group& root = file_->root();

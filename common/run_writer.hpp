@@ -9,6 +9,7 @@
 ///                viscous_iterations, projection_iterations, phase_<name>_s,
 ///                volume_<fluid> (each fluid after the first), and with a solid
 ///                solid_volume, solid_volume_change, solid_max_velocity_inside, solid_max_stress
+///                and solid_<name> for each of the back-end's extra diagnostics
 ///   /snapshots/NNNNNN   attributes time, step, last_good; datasets
 ///                u_xface [ny][nx+1], v_yface [ny+1][nx], p_cell [ny][nx],
 ///                velocity_cell [ny][nx][3] (face averages, for ParaView), and the

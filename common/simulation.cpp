@@ -208,6 +208,7 @@ StepRecord Simulation::step_prescribed(double dt) {
     if (solid_->present()) {
       SolidDiagnostics d = solid_->diagnostics(false);
       rec.solid = {d.volume, d.volume_change, d.max_velocity_inside, d.max_stress};
+      rec.solid.insert(rec.solid.end(), d.extra.begin(), d.extra.end());
     }
   }
   return rec;
@@ -306,6 +307,7 @@ StepRecord Simulation::step(double dt) {
     if (solid_->present()) {
       SolidDiagnostics d = solid_->diagnostics(false);
       rec.solid = {d.volume, d.volume_change, d.max_velocity_inside, d.max_stress};
+      rec.solid.insert(rec.solid.end(), d.extra.begin(), d.extra.end());
     }
   }
   return rec;

@@ -37,6 +37,8 @@ struct SolidDiagnostics {
   double max_velocity_inside = 0.0;  ///< max |u| where phi_s < 0
   double max_stress = 0.0;           ///< max |sigma| (Frobenius)
   std::vector<Polyline> interface;
+  /// Back-end specific figures, in the order of SolidModel::extra_diagnostic_names().
+  std::vector<double> extra;
 };
 
 class SolidModel {
@@ -56,6 +58,8 @@ class SolidModel {
   /// Volume, its change, max |u| inside (at the last advance), max stress; the interface
   /// polylines too when asked (they cost a contour pass).
   virtual SolidDiagnostics diagnostics(bool with_interface) const = 0;
+  /// Names of SolidDiagnostics::extra (time-series columns "solid_<name>"); none by default.
+  virtual std::vector<std::string> extra_diagnostic_names() const { return {}; }
   /// Writes the back-end's own fields into a snapshot group.
   virtual void write(Hdf5Group& snapshot) const = 0;
 };

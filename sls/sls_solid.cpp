@@ -90,9 +90,10 @@ void SlsSolid::fill_displacement_ghosts(CellField& xi) const {
   }
 }
 
-SlsSolid::CellStress SlsSolid::stress(size_t k) const {
+CellStress SlsSolid::stress(size_t k) const {
   const Body& b = bodies_[k];
-  CellField xx(grid_), yy(grid_), xy(grid_), tt(grid_);
+  CellStress s(grid_);
+  CellField &xx = s.xx, &yy = s.yy, &xy = s.xy, &tt = s.tt;
   CellField gx = b.xi_x, gy = b.xi_y;
   fill_displacement_ghosts(gx);
   fill_displacement_ghosts(gy);
@@ -111,7 +112,7 @@ SlsSolid::CellStress SlsSolid::stress(size_t k) const {
       tt(i, j) = mu * (hoop * hoop - 1);
     }
   });
-  return {xx, yy, xy, tt};
+  return s;
 }
 
 void SlsSolid::set_displacement(size_t k, const std::function<std::array<double, 2>(double, double)>& xi) {
@@ -124,69 +125,12 @@ void SlsSolid::set_displacement(size_t k, const std::function<std::array<double,
   update_signed_distance(b);
 }
 
-void SlsSolid::add_split_force(size_t k, const CellStress& s_in, const CellField& rho, VelocityField& accel) const {
-  const Grid& g = grid_;
-  CellStress s = s_in;
-  CellField phi = bodies_[k].phi_s;
-  for (CellField* f : {&s.xx, &s.yy, &s.xy, &phi}) bc_.fill_ghosts(*f);
-  auto node_xy = [&](int i, int j) { return 0.25 * (s.xy(i - 1, j - 1) + s.xy(i, j - 1) + s.xy(i - 1, j) + s.xy(i, j)); };
-  for (int j = 0; j < accel.u.nj(); ++j)
-    for (int i = 0; i < accel.u.ni(); ++i) {
-      double div = (s.xx(i, j) - s.xx(i - 1, j)) / g.dx + (node_xy(i, j + 1) - node_xy(i, j)) / g.dy;
-      double p = 0.5 * (phi(i - 1, j) + phi(i, j));
-      double px = (phi(i, j) - phi(i - 1, j)) / g.dx;
-      double py = 0.25 * (phi(i, j + 1) - phi(i, j - 1) + phi(i - 1, j + 1) - phi(i - 1, j - 1)) / g.dy;
-      double sxx = 0.5 * (s.xx(i - 1, j) + s.xx(i, j)), sxy = 0.5 * (s.xy(i - 1, j) + s.xy(i, j));
-      double f = (1.0 - smoothed_heaviside(p, eps_)) * div - smoothed_delta(p, eps_) * (sxx * px + sxy * py);
-      accel.u(i, j) += f / (0.5 * (rho(i - 1, j) + rho(i, j)));
-    }
-  for (int j = 0; j < accel.v.nj(); ++j)
-    for (int i = 0; i < accel.v.ni(); ++i) {
-      double div = (node_xy(i + 1, j) - node_xy(i, j)) / g.dx + (s.yy(i, j) - s.yy(i, j - 1)) / g.dy;
-      double p = 0.5 * (phi(i, j - 1) + phi(i, j));
-      double py = (phi(i, j) - phi(i, j - 1)) / g.dy;
-      double px = 0.25 * (phi(i + 1, j) - phi(i - 1, j) + phi(i + 1, j - 1) - phi(i - 1, j - 1)) / g.dx;
-      double syy = 0.5 * (s.yy(i, j - 1) + s.yy(i, j)), sxy = 0.5 * (s.xy(i, j - 1) + s.xy(i, j));
-      double f = (1.0 - smoothed_heaviside(p, eps_)) * div - smoothed_delta(p, eps_) * (sxy * px + syy * py);
-      accel.v(i, j) += f / (0.5 * (rho(i, j - 1) + rho(i, j)));
-    }
-}
-
 void SlsSolid::add_coupling_force(const FluidState& state, VelocityField& accel) const {
-  const Grid& g = grid_;
   for (size_t k = 0; k < bodies_.size(); ++k) {
-    CellStress s = stress(k);
-    if (split_coupling_) {
-      add_split_force(k, s, state.density, accel);
-      continue;
-    }
-    const CellField& phi = bodies_[k].phi_s;
-    for_each_cell(g, [&](int i, int j) {  // chi sigma, chi = 1 - H(phi_s)
-      double chi = 1.0 - smoothed_heaviside(phi(i, j), eps_);
-      s.xx(i, j) *= chi;
-      s.yy(i, j) *= chi;
-      s.xy(i, j) *= chi;
-      s.tt(i, j) *= chi;
-    });
-    for (CellField* f : {&s.xx, &s.yy, &s.xy, &s.tt}) bc_.fill_ghosts(*f);
-    auto node_xy = [&](int i, int j) { return 0.25 * (s.xy(i - 1, j - 1) + s.xy(i, j - 1) + s.xy(i - 1, j) + s.xy(i, j)); };
-    const CellField& rho = state.density;
-    for (int j = 0; j < accel.u.nj(); ++j)
-      for (int i = 0; i < accel.u.ni(); ++i) {
-        double r = g.radius(g.x_node(i));
-        if (r == 0.0) continue;  // the axis face carries no force
-        double f = (g.radius(g.x_cell(i)) * s.xx(i, j) - g.radius(g.x_cell(i - 1)) * s.xx(i - 1, j)) / (r * g.dx) +
-                   (node_xy(i, j + 1) - node_xy(i, j)) / g.dy;
-        if (g.axisymmetric()) f -= 0.5 * (s.tt(i - 1, j) + s.tt(i, j)) / r;
-        accel.u(i, j) += f / (0.5 * (rho(i - 1, j) + rho(i, j)));
-      }
-    for (int j = 0; j < accel.v.nj(); ++j)
-      for (int i = 0; i < accel.v.ni(); ++i) {
-        double f = (g.radius(g.x_node(i + 1)) * node_xy(i + 1, j) - g.radius(g.x_node(i)) * node_xy(i, j)) /
-                       (g.radius(g.x_cell(i)) * g.dx) +
-                   (s.yy(i, j) - s.yy(i, j - 1)) / g.dy;
-        accel.v(i, j) += f / (0.5 * (rho(i, j - 1) + rho(i, j)));
-      }
+    if (split_coupling_)
+      add_split_coupling(grid_, bc_, stress(k), bodies_[k].phi_s, eps_, state.density, accel);
+    else
+      add_conservative_coupling(grid_, bc_, stress(k), bodies_[k].phi_s, eps_, state.density, accel);
   }
 }
 
@@ -232,8 +176,7 @@ SolidDiagnostics SlsSolid::diagnostics(bool with_interface) const {
     CellStress s = stress(k);
     for_each_cell(grid_, [&](int i, int j) {
       if (b.phi_s(i, j) >= 0) return;
-      d.max_stress = std::max(d.max_stress, std::sqrt(s.xx(i, j) * s.xx(i, j) + s.yy(i, j) * s.yy(i, j) +
-                                                      2 * s.xy(i, j) * s.xy(i, j) + s.tt(i, j) * s.tt(i, j)));
+      d.max_stress = std::max(d.max_stress, stress_norm(s, i, j));
     });
     if (!with_interface) continue;
     auto lines = zero_contours(grid_, b.phi_s);

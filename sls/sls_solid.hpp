@@ -25,10 +25,8 @@
 ///   sigma = mu_s (A A^T - I);  axisymmetric, the hoop stretch A_tt = r / (r - xi_r)
 ///   gives sigma_tt = mu_s (A_tt^2 - 1).
 /// Coupling (eq. 4, 10, 20): chi B + F_sf = (1/rho) div(chi sigma), chi = 1 - H(phi_s),
-///   computed in conservative form on the MAC faces (sigma_xx, sigma_yy at cells,
-///   sigma_xy averaged to nodes; axisymmetric with the r weights and -sigma_tt / r); or,
-///   with solid.coupling = "split", as (1/rho)(chi div sigma - delta(phi_s) sigma . grad
-///   phi_s) term by term, eq. 4 + eq. 20 (planar).
+///   in conservative form, or split term by term with solid.coupling = "split"; both in
+///   common/solid_coupling.hpp, shared with ZFM.
 /// Time step (eq. 29): (dx / 3) sqrt(rho_s / mu_s), rho_s the background fluid's density.
 #include <array>
 #include <functional>
@@ -36,6 +34,7 @@
 
 #include "level_set.hpp"
 #include "scene.hpp"
+#include "solid_coupling.hpp"
 #include "solid_model.hpp"
 
 namespace fsiv {
@@ -53,9 +52,6 @@ class SlsSolid final : public SolidModel {
   void write(Hdf5Group& snapshot) const override;
 
   /// Cauchy stress of body k at the cell centres: xx, yy, xy, and tt (hoop; 0 planar).
-  struct CellStress {
-    CellField xx, yy, xy, tt;
-  };
   CellStress stress(size_t k) const;
   /// Sets body k's displacement xi(x, y) (tests, restarts) and its signed distance.
   void set_displacement(size_t k, const std::function<std::array<double, 2>(double, double)>& xi);
@@ -79,7 +75,6 @@ class SlsSolid final : public SolidModel {
   double eps_, rho_s_;
   double max_velocity_inside_ = 0.0;
   bool split_coupling_ = false;
-  void add_split_force(size_t k, const CellStress& s, const CellField& rho, VelocityField& accel) const;
   std::vector<Body> bodies_;
 };
 

@@ -1,0 +1,40 @@
+#pragma once
+/// \file solid_coupling.hpp
+/// The solid's coupling acceleration on the MAC faces, shared by both back-ends so that
+/// SLS and ZFM differ only in how they obtain the stress and the shape (METHOD.md eq. 4,
+/// 10, 20): each back-end gives the Cauchy stress at the cell centres and its signed
+/// distance phi_s (negative inside); this file turns them into
+///
+///   chi B + F_sf = (1/rho) div(chi sigma),   chi = 1 - H(phi_s)        (conservative)
+///
+/// with sigma_xx, sigma_yy at the cells, sigma_xy averaged to the nodes, the r weights
+/// and the hoop term -sigma_tt / r when axisymmetric; or, term by term,
+///
+///   (1/rho) (chi div sigma - delta(phi_s) sigma . grad phi_s)          (split, planar)
+///
+/// which is eq. 4 + eq. 20. The two agree to the discretization order (tests/test_sls.cpp).
+/// The stress must be defined wherever chi > 0: inside, and extended over the smeared
+/// band outside.
+#include "boundary.hpp"
+#include "fields.hpp"
+
+namespace fsiv {
+
+/// Cauchy stress at the cell centres: xx, yy, xy, and tt (hoop; 0 when planar).
+struct CellStress {
+  explicit CellStress(const Grid& g) : xx(g), yy(g), xy(g), tt(g) {}
+  CellField xx, yy, xy, tt;
+};
+
+/// Adds (1/rho) div(chi sigma) to `accel`; `rho` is the cell density.
+void add_conservative_coupling(const Grid& grid, const BoundaryConditions& bc, CellStress stress, const CellField& phi_s,
+                               double eps, const CellField& rho, VelocityField& accel);
+
+/// Adds (1/rho)(chi div sigma - delta sigma . grad phi_s) to `accel` (planar only).
+void add_split_coupling(const Grid& grid, const BoundaryConditions& bc, CellStress stress, CellField phi_s, double eps,
+                        const CellField& rho, VelocityField& accel);
+
+/// Frobenius norm of the stress at one cell, the hoop component included.
+double stress_norm(const CellStress& s, int i, int j);
+
+}  // namespace fsiv
