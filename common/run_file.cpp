@@ -47,4 +47,11 @@ std::vector<double> RunFile::series(const std::string& name) const {
   return file_->root().open_group("series").read(name);
 }
 
+bool RunFile::has_series(const std::string& name) const { return file_->root().open_group("series").has(name); }
+
+std::vector<double> RunFile::snapshot_dataset(int k, const std::string& name) const {
+  Hdf5Group s = file_->root().open_group("snapshots").open_group(names_.at(static_cast<size_t>(k)));
+  return s.has(name) ? s.read(name) : std::vector<double>{};
+}
+
 }  // namespace fsiv

@@ -31,6 +31,9 @@ class RunFile {
   /// Field "u", "v" or "p" of snapshot k. Throws std::invalid_argument for other names.
   StoredField field(int k, const std::string& name) const;
   std::vector<double> series(const std::string& name) const;
+  bool has_series(const std::string& name) const;
+  /// Any dataset of snapshot k (e.g. "solid_phi_s", "velocity_cell"); empty if absent.
+  std::vector<double> snapshot_dataset(int k, const std::string& name) const;
 
  private:
   std::unique_ptr<Hdf5File> file_;

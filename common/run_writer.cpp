@@ -90,6 +90,11 @@ void RunWriter::write_fields(const Grid& g, const VelocityField& vel, const Cell
   if (extras) {
     extras->fluid().write(s);
     extras->solid().write(s);
+    if (extras->solid().present()) {  // the back-end neutral shape compare/ reads
+      CellField phi(g);
+      extras->solid().signed_distance(phi);
+      s.write("solid_phi_s", phi.interior(), {ny, nx});
+    }
   }
   snapshots_.emplace_back(name, t);
   file_->flush();

@@ -12,7 +12,8 @@
 ///                and solid_<name> for each of the back-end's extra diagnostics
 ///   /snapshots/NNNNNN   attributes time, step, last_good; datasets
 ///                u_xface [ny][nx+1], v_yface [ny+1][nx], p_cell [ny][nx],
-///                velocity_cell [ny][nx][3] (face averages, for ParaView), and the
+///                velocity_cell [ny][nx][3] (face averages, for ParaView), with a solid
+///                solid_phi_s [ny][nx] (its signed distance, either back-end), and the
 ///                fluid model's fields (phi_<fluid>, contour_<fluid>: rows x, y with
 ///                a NaN row between polylines) and the solid back-end's own fields
 ///

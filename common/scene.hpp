@@ -96,6 +96,14 @@ struct Scene {
   /// chi B + F_sf as div(chi sigma) ("conservative") or chi div sigma - sigma . grad phi_s
   /// delta ("split", eq. 4 + eq. 20); the two agree to the discretization order.
   std::string solid_coupling = "conservative";
+  /// ZFM's mesh and its upkeep (zfm/zfm_solid.hpp); SLS ignores them.
+  struct ZfmSettings {
+    double mesh_size = 1.0;         ///< target element size, in fluid spacings
+    double min_angle = 20.0;        ///< degrees, the mesher's minimum-angle bound (<= 30)
+    bool volume_correction = true;  ///< minimize ||det A - 1||_2 after each advance
+    bool remesh = true;             ///< re-mesh when quality falls below remesh_quality
+    double remesh_quality = 0.1;    ///< 4 sqrt(3) area / sum of squared edges (1: equilateral)
+  } zfm;
   std::vector<ReferenceProfile> references;
 };
 

@@ -1,7 +1,14 @@
-# compare: the fsiv command line (and, later, the metrics library).
-add_library(fsiv_cli cli.cpp cli_run.cpp cli_sample.cpp solid_factory.cpp)
+# compare: the metrics library (on plain data and run files) and the fsiv command line.
+add_library(fsiv_metrics metrics.cpp run_comparison.cpp)
+target_include_directories(fsiv_metrics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fsiv_metrics PUBLIC fsiv_common PRIVATE fmt::fmt)
+
+find_package(Python3 REQUIRED COMPONENTS Interpreter)  # report.py: matplotlib, h5py
+add_library(fsiv_cli cli.cpp cli_compare.cpp cli_run.cpp cli_sample.cpp process_pool.cpp solid_factory.cpp)
+target_compile_definitions(fsiv_cli PRIVATE FSIV_PYTHON="${Python3_EXECUTABLE}"
+                                            FSIV_REPORT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/report.py")
 target_include_directories(fsiv_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fsiv_cli PUBLIC fsiv_common fsiv_sls fsiv_zfm
+target_link_libraries(fsiv_cli PUBLIC fsiv_common fsiv_metrics fsiv_sls fsiv_zfm
   PRIVATE CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 
 add_executable(fsiv main.cpp)

@@ -10,5 +10,8 @@ using CommandRunner = std::function<int()>;
 
 CommandRunner add_run_command(CLI::App& app);
 CommandRunner add_sample_command(CLI::App& app);
+CommandRunner add_compare_command(CLI::App& app);
+CommandRunner add_pair_command(CLI::App& app);
+CommandRunner add_report_command(CLI::App& app);
 
 }  // namespace fsiv

@@ -1,14 +1,16 @@
 #include "solid_factory.hpp"
 
 #include "sls_solid.hpp"
+#include "zfm_solid.hpp"
 
 namespace fsiv {
 
-std::vector<std::string> built_solid_backends() { return {"none", "sls"}; }
+std::vector<std::string> built_solid_backends() { return {"none", "sls", "zfm"}; }
 
 std::unique_ptr<SolidModel> make_solid(const Scene& scene) {
   if (scene.solid_backend == "none") return std::make_unique<NoSolid>();
   if (scene.solid_backend == "sls") return std::make_unique<SlsSolid>(scene);
+  if (scene.solid_backend == "zfm") return std::make_unique<ZfmSolid>(scene);
   std::string built;
   for (const auto& b : built_solid_backends()) built += (built.empty() ? "" : ", ") + b;
   throw SceneError(scene.file, 0, "solid.backend",

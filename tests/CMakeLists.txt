@@ -28,6 +28,8 @@ fsiv_test(test_hydrostatic unit)
 fsiv_test(test_level_set level_set)
 fsiv_test(test_surface_tension surface_tension)
 fsiv_test(test_sls sls)
+fsiv_test(test_zfm zfm)
+fsiv_test(test_metrics unit)
 
 if(FSIV_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

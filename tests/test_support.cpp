@@ -4,6 +4,9 @@
 #include <filesystem>
 #include <sstream>
 
+#include "couette_exact.hpp"
+#include "solid_factory.hpp"
+
 namespace fsiv::test {
 
 std::string scene_path(const std::string& name) {
@@ -62,6 +65,22 @@ std::string scratch_dir(const std::string& name) {
   std::filesystem::remove_all(p);
   std::filesystem::create_directories(p);
   return p.string();
+}
+
+std::array<double, 2> couette_errors(int cells, const std::string& backend) {
+  Scene sc = scene("couette_elastic_layer", {"grid.ny=" + std::to_string(cells), "grid.nx=" + std::to_string(cells / 8),
+                                             "solid.backend=" + backend});
+  Simulation sim(sc, make_solid(sc));
+  CouetteSandwich exact;
+  std::array<double, 2> err{0, 0};
+  int k = 0;
+  for (double t_check : {4.0, 4.8}) {
+    while (sim.time() < t_check - 1e-12) sim.step(std::min(sim.next_dt(), t_check - sim.time()));
+    for (int j = 0; j < sim.grid().ny; ++j)
+      err[k] = std::max(err[k], std::fabs(sim.velocity().u(0, j) - exact.velocity(sim.grid().y_cell(j), sim.time())));
+    ++k;
+  }
+  return err;
 }
 
 }  // namespace fsiv::test

@@ -2,6 +2,7 @@
 /// \file test_support.hpp
 /// Helpers shared by the tests: shipped scenes by name, runs to a time, error norms
 /// against an exact velocity, observed orders, scratch folders.
+#include <array>
 #include <functional>
 #include <string>
 #include <vector>
@@ -29,6 +30,10 @@ std::string num(double x);
 
 /// log(e_coarse / e_fine) / log(h_coarse / h_fine).
 double order(double e_coarse, double e_fine, double refinement = 2.0);
+
+/// Couette sandwich (data/scenes/couette_elastic_layer.toml) with `cells` across and the
+/// given solid back-end: max |u - u_exact| / V at t = 4 and t = 4.8.
+std::array<double, 2> couette_errors(int cells, const std::string& backend);
 
 /// A fresh empty folder under the test binary's folder.
 std::string scratch_dir(const std::string& name);

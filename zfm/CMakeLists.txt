@@ -1,4 +1,5 @@
-# zfm: the Lagrangian finite-element baseline (issue 5). Not built yet: an interface
-# library so that compare/ can already link it. CGAL will be found and linked here only.
-add_library(fsiv_zfm INTERFACE)
-target_link_libraries(fsiv_zfm INTERFACE fsiv_common)
+# zfm: the Lagrangian finite-element baseline (issue 5). CGAL is found and linked here only.
+find_package(CGAL REQUIRED)
+add_library(fsiv_zfm mesh_generation.cpp patch_recovery.cpp triangle_mesh.cpp volume_correction.cpp zfm_solid.cpp)
+target_include_directories(fsiv_zfm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fsiv_zfm PUBLIC fsiv_common PRIVATE CGAL::CGAL)

@@ -1,0 +1,28 @@
+#pragma once
+/// \file process_pool.hpp
+/// Runs `fsiv` child processes, a few at a time (fsiv pair, fsiv converge): runs in
+/// parallel come from processes, each solver single-threaded (spd_solver.cpp), so two
+/// cores run two scenes at once without sharing any state.
+#include <string>
+#include <vector>
+
+namespace fsiv {
+
+struct Job {
+  std::vector<std::string> argv;  ///< argv[0] is the program
+  std::string stdout_path, stderr_path;
+};
+
+struct JobResult {
+  int exit_code = -1;  ///< the child's exit code; 128 + signal if it was killed
+  double wall_s = 0;
+};
+
+/// Runs the jobs, at most `parallel` at once; returns when all have finished.
+/// Throws std::runtime_error if a process cannot be started.
+std::vector<JobResult> run_jobs(const std::vector<Job>& jobs, int parallel);
+
+/// The path of the running executable (/proc/self/exe).
+std::string self_executable();
+
+}  // namespace fsiv

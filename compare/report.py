@@ -1,0 +1,170 @@
+"""fsiv report: an HTML page with PNG plots from the outputs of `fsiv pair` / `fsiv converge`.
+
+Reads DIR/compare.json (fsiv pair) with the two run files it names, and DIR/converge.json
+(fsiv converge) when present; writes DIR/report.html and DIR/*.png beside them.
+Plots: time series of both runs (max |u|, solid volume change, max |u| inside the solid),
+interface overlays (zero contour of solid_phi_s) at up to four snapshot times, and for a
+convergence ladder the error against grid spacing (with reference slopes) and against
+run time.
+"""
+import html
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import h5py  # noqa: E402
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+COLOURS = {"sls": "tab:blue", "zfm": "tab:red", "none": "tab:gray"}
+
+
+def grid_of(f):
+    g = f["grid"]
+    return np.asarray(g["x_nodes"]), np.asarray(g["y_nodes"])
+
+
+def snapshot_near(f, t):
+    best, best_dt = None, None
+    for name, g in f["snapshots"].items():
+        dt = abs(g.attrs["time"] - t)
+        if best is None or dt < best_dt:
+            best, best_dt = g, dt
+    return best
+
+
+def series_plot(runs, out):
+    names = [("max_velocity", "max |u|"), ("solid_volume_change", "solid volume change (V - V0)/V0"),
+             ("solid_max_velocity_inside", "max |u| inside the solid")]
+    fig, axes = plt.subplots(1, len(names), figsize=(5 * len(names), 3.6))
+    for ax, (key, label) in zip(axes, names):
+        for backend, f in runs:
+            s = f["series"]
+            if key in s:
+                ax.plot(s["t"][:], s[key][:], label=backend, color=COLOURS.get(backend))
+        ax.set_xlabel("t")
+        ax.set_title(label, fontsize=10)
+        if key == "solid_max_velocity_inside":
+            ax.set_yscale("log")
+        ax.grid(alpha=0.3)
+        ax.legend()
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
+def overlay_plot(runs, times, out):
+    n = len(times)
+    fig, axes = plt.subplots(1, n, figsize=(4.2 * n, 4.2), squeeze=False)
+    for ax, t in zip(axes[0], times):
+        for backend, f in runs:
+            snap = snapshot_near(f, t)
+            if snap is None or "solid_phi_s" not in snap:
+                continue
+            xn, yn = grid_of(f)
+            xc, yc = 0.5 * (xn[1:] + xn[:-1]), 0.5 * (yn[1:] + yn[:-1])
+            ax.contour(xc, yc, snap["solid_phi_s"][:], levels=[0.0], colors=COLOURS.get(backend), linewidths=1.2)
+            ax.plot([], [], color=COLOURS.get(backend), label=backend)
+        ax.set_aspect("equal")
+        ax.set_title("t = %.4g" % t, fontsize=10)
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
+def converge_plots(conv, out_h, out_cost):
+    fig, ax = plt.subplots(figsize=(5, 4))
+    fig2, ax2 = plt.subplots(figsize=(5, 4))
+    for backend, ladder in conv["ladders"].items():
+        h = np.array([r["h"] for r in ladder["runs"] if r.get("error") is not None])
+        e = np.array([r["error"] for r in ladder["runs"] if r.get("error") is not None])
+        w = np.array([r["wall_s"] for r in ladder["runs"] if r.get("error") is not None])
+        if len(h) == 0:
+            continue
+        ax.loglog(h, e, "o-", color=COLOURS.get(backend), label=backend)
+        ax2.loglog(w, e, "o-", color=COLOURS.get(backend), label=backend)
+        for p, style in ((1, ":"), (2, "--")):
+            ax.loglog(h, e[0] * (h / h[0]) ** p, style, color="gray", lw=0.8)
+    ax.set_xlabel("grid spacing h")
+    ax.set_ylabel(conv.get("metric", "error"))
+    ax.set_title("error against h (dotted: order 1, dashed: order 2)", fontsize=9)
+    ax2.set_xlabel("run time [s]")
+    ax2.set_ylabel(conv.get("metric", "error"))
+    ax2.set_title("error against run time", fontsize=9)
+    for a in (ax, ax2):
+        a.grid(alpha=0.3, which="both")
+        a.legend()
+    fig.tight_layout()
+    fig.savefig(out_h, dpi=110)
+    fig2.tight_layout()
+    fig2.savefig(out_cost, dpi=110)
+    plt.close(fig)
+    plt.close(fig2)
+
+
+def main(folder):
+    parts = ["<html><head><meta charset='utf-8'><title>fsiv report</title>",
+             "<style>body{font-family:sans-serif;max-width:1400px}td,th{padding:2px 8px;text-align:right}"
+             "table{border-collapse:collapse}tr:nth-child(even){background:#f3f3f3}</style></head><body>",
+             "<h1>fsiv report: %s</h1>" % html.escape(folder)]
+    cmp_path = os.path.join(folder, "compare.json")
+    if os.path.exists(cmp_path):
+        with open(cmp_path) as fh:
+            c = json.load(fh)
+        parts.append("<p>Scene <code>%s</code> %s</p>" % (html.escape(c.get("scene", "")),
+                                                          html.escape(" ".join("--set " + s for s in c.get("sets", [])))))
+        parts.append("<table><tr><th>back-end</th><th>status</th><th>steps</th><th>wall [s]</th>"
+                     "<th>dV/V final</th><th>max |dV/V|</th><th>max |u| inside, end</th></tr>")
+        for key in ("a", "b"):
+            r = c[key]
+            parts.append("<tr><td>%s</td><td>%s</td><td>%d</td><td>%.2f</td><td>%.3e</td><td>%.3e</td><td>%.3e</td></tr>"
+                         % (r["backend"], html.escape(r["status"]), r["steps"], r["wall_s"], r["volume_change_final"],
+                            r["volume_change_max"], r["max_velocity_inside_final"]))
+        parts.append("</table>")
+        if c["b"]["wall_s"] > 0:
+            parts.append("<p>Cost ratio %s / %s = %.3f (solver wall time of each run).</p>"
+                         % (c["a"]["backend"], c["b"]["backend"], c["a"]["wall_s"] / c["b"]["wall_s"]))
+        parts.append("<h2>Interface distance and velocity difference</h2><table><tr><th>t</th>"
+                     "<th>Hausdorff / dx</th><th>mean / dx</th><th>|du| L2</th><th>|du| Linf</th>"
+                     "<th>inside solid Linf</th></tr>")
+        for t in c["times"]:
+            i = t.get("interface")
+            parts.append("<tr><td>%.4g</td><td>%s</td><td>%s</td><td>%.3e</td><td>%.3e</td><td>%.3e</td></tr>"
+                         % (t["t"], "%.3f" % i["hausdorff_dx"] if i else "-", "%.3f" % i["mean_dx"] if i else "-",
+                            t["velocity_domain"]["l2"], t["velocity_domain"]["linf"], t["velocity_solid"]["linf"]))
+        parts.append("</table>")
+        runs = []
+        for key in ("a", "b"):
+            p = c[key]["path"]
+            if not os.path.isabs(p) and not os.path.exists(p):
+                p = os.path.join(folder, os.path.basename(p))
+            runs.append((c[key]["backend"], h5py.File(p, "r")))
+        series_plot(runs, os.path.join(folder, "series.png"))
+        parts.append("<h2>Time series</h2><img src='series.png'>")
+        times = [t["t"] for t in c["times"]]
+        if len(times) > 4:
+            times = [times[int(round(k * (len(times) - 1) / 3))] for k in range(4)]
+        if times:
+            overlay_plot(runs, times, os.path.join(folder, "interfaces.png"))
+            parts.append("<h2>Interfaces (zero contour of the solid's signed distance)</h2><img src='interfaces.png'>")
+    conv_path = os.path.join(folder, "converge.json")
+    if os.path.exists(conv_path):
+        with open(conv_path) as fh:
+            conv = json.load(fh)
+        converge_plots(conv, os.path.join(folder, "error_h.png"), os.path.join(folder, "error_cost.png"))
+        parts.append("<h2>Convergence: %s</h2><pre>%s</pre><img src='error_h.png'> <img src='error_cost.png'>"
+                     % (html.escape(conv.get("metric", "")), html.escape(conv.get("table", ""))))
+    parts.append("</body></html>")
+    with open(os.path.join(folder, "report.html"), "w") as fh:
+        fh.write("\n".join(parts))
+    print(os.path.join(folder, "report.html"))
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2:
+        sys.exit("usage: report.py DIR")
+    main(sys.argv[1])

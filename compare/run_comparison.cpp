@@ -1,0 +1,114 @@
+#include "run_comparison.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "run_file.hpp"
+
+namespace fsiv {
+namespace {
+
+CellField cell_field(const Grid& g, const std::vector<double>& values) {
+  CellField f(g);
+  size_t k = 0;
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) f(i, j) = values.at(k++);
+  return f;
+}
+
+double last_or_zero(const RunFile& r, const std::string& name) {
+  if (!r.has_series(name)) return 0.0;
+  auto s = r.series(name);
+  return s.empty() ? 0.0 : s.back();
+}
+
+}  // namespace
+
+RunFacts read_run_facts(const std::string& path) {
+  RunFile r(path);
+  RunFacts f;
+  f.path = path;
+  f.backend = r.attribute("solid_backend");
+  f.status = r.attribute("status");
+  f.reason = r.attribute("stop_reason");
+  Hdf5File file(path, Hdf5File::Mode::read);
+  f.steps = file.root().double_attribute("steps");
+  f.wall_s = file.root().double_attribute("wall_s");
+  f.t_final = file.root().double_attribute("t_final");
+  if (r.has_series("solid_volume_change")) {
+    for (double v : r.series("solid_volume_change")) f.volume_change_max = std::max(f.volume_change_max, std::fabs(v));
+    f.volume_change_final = last_or_zero(r, "solid_volume_change");
+    f.max_velocity_inside_final = last_or_zero(r, "solid_max_velocity_inside");
+  }
+  for (const char* p : {"forces", "interfaces", "properties", "advection", "viscous", "projection", "diagnostics"}) {
+    double total = 0;
+    std::string name = std::string("phase_") + p + "_s";
+    if (r.has_series(name))
+      for (double v : r.series(name)) total += v;
+    f.phase_s.emplace_back(p, total);
+  }
+  return f;
+}
+
+RunComparison compare_runs(const std::string& pa, const std::string& pb, const std::vector<double>& times,
+                           const std::string& line_text) {
+  RunFile a(pa), b(pb);
+  const Grid& g = a.grid();
+  const Grid& gb = b.grid();
+  if (g.nx != gb.nx || g.ny != gb.ny || std::fabs(g.x0 - gb.x0) > 1e-12 || std::fabs(g.dx - gb.dx) > 1e-12 ||
+      std::fabs(g.y0 - gb.y0) > 1e-12 || std::fabs(g.dy - gb.dy) > 1e-12)
+    throw std::runtime_error(pa + " and " + pb + " are on different grids (" + std::to_string(g.nx) + " x " +
+                             std::to_string(g.ny) + " and " + std::to_string(gb.nx) + " x " + std::to_string(gb.ny) + ")");
+  RunComparison out{read_run_facts(pa), read_run_facts(pb), g.min_spacing(), line_text, {}};
+  std::optional<GridLine> line;
+  if (!line_text.empty()) line = parse_grid_line(line_text);
+
+  std::vector<std::pair<int, int>> pairs;
+  if (times.empty()) {
+    auto ta = a.snapshot_times();
+    for (size_t k = 0; k < ta.size(); ++k) {
+      int kb = b.snapshot_at(ta[k]);
+      if (std::fabs(b.snapshot_time(kb) - ta[k]) <= 1e-9 * std::max(1.0, std::fabs(ta[k])))
+        pairs.emplace_back(static_cast<int>(k), kb);
+    }
+  } else {
+    for (double t : times) pairs.emplace_back(a.snapshot_at(t), b.snapshot_at(t));
+  }
+  for (auto [ka, kb] : pairs) {
+    ComparedTime c;
+    c.t = a.snapshot_time(ka);
+    auto phi_a = a.snapshot_dataset(ka, "solid_phi_s"), phi_b = b.snapshot_dataset(kb, "solid_phi_s");
+    auto vel_a = a.snapshot_dataset(ka, "velocity_cell"), vel_b = b.snapshot_dataset(kb, "velocity_cell");
+    const size_t cells = static_cast<size_t>(g.nx) * g.ny;
+    std::vector<double> diff(cells), zero(cells, 0.0), w(cells), w_solid(cells, 0.0);
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        size_t k = static_cast<size_t>(j) * g.nx + i;
+        diff[k] = std::hypot(vel_a.at(3 * k) - vel_b.at(3 * k), vel_a.at(3 * k + 1) - vel_b.at(3 * k + 1));
+        w[k] = g.cell_volume(i);
+        if (!phi_a.empty() && !phi_b.empty() && phi_a[k] < 0 && phi_b[k] < 0) w_solid[k] = w[k];
+      }
+    c.velocity_domain = difference_norms(diff, zero, w);
+    c.velocity_solid = difference_norms(diff, zero, w_solid);
+    if (!phi_a.empty() && !phi_b.empty()) {
+      auto ca = zero_contours(g, cell_field(g, phi_a)), cb = zero_contours(g, cell_field(g, phi_b));
+      if (!ca.empty() && !cb.empty()) c.interface = interface_distance(ca, cb, g.min_spacing() / 8);
+    }
+    if (line) {
+      StoredField fa = a.field(ka, "u"), fb = b.field(kb, "u");
+      auto sa = sample_line(g, fa.location, fa.ni, fa.nj, fa.values, *line);
+      auto sb = sample_line(g, fb.location, fb.ni, fb.nj, fb.values, *line);
+      std::vector<double> va, vb, wl;
+      for (size_t k = 0; k < sa.size(); ++k) {
+        va.push_back(sa[k].value);
+        vb.push_back(sb.at(k).value);
+        wl.push_back(line->axis == 'x' ? g.dy : g.dx);
+      }
+      c.velocity_line = difference_norms(va, vb, wl);
+    }
+    out.times.push_back(c);
+  }
+  return out;
+}
+
+}  // namespace fsiv

@@ -1,0 +1,152 @@
+// The ZFM back-end: Zienkiewicz-Zhu recovery, the volume correction, and the scenes of
+// the SLS issue (Couette sandwich, rigid motion) with solid.backend = "zfm".
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdio>
+
+#include "mesh_generation.hpp"
+#include "patch_recovery.hpp"
+#include "solid_factory.hpp"
+#include "test_support.hpp"
+#include "volume_correction.hpp"
+#include "zfm_solid.hpp"
+
+using namespace fsiv;
+
+namespace {
+
+Grid unit_box(int n) { return Grid(n, n, 0.0, 1.0, 0.0, 1.0, Coordinates::planar); }
+
+TriangleMesh disk_mesh(double h) {
+  Grid g = unit_box(16);
+  return mesh_region(*make_disk({0.5, 0.5}, 0.3), g, h, 25.0);
+}
+
+/// Max over nodes of |recovered - exact| and max over elements of |element value -
+/// exact| over the element's nodes, for the field f sampled at the centroids.
+std::array<double, 2> recovery_errors(const TriangleMesh& m, const std::function<double(double, double)>& f) {
+  std::vector<double> element(m.elements());
+  double raw = 0;
+  for (size_t e = 0; e < m.elements(); ++e) {
+    Point2 c = (m.x[m.tri[e][0]] + m.x[m.tri[e][1]] + m.x[m.tri[e][2]]) / 3.0;
+    element[e] = f(c.x(), c.y());
+    for (int n : m.tri[e]) raw = std::max(raw, std::fabs(element[e] - f(m.x[n].x(), m.x[n].y())));
+  }
+  std::vector<double> nodal = PatchRecovery(m).recover(element);
+  double rec = 0;
+  for (size_t n = 0; n < m.nodes(); ++n) rec = std::max(rec, std::fabs(nodal[n] - f(m.x[n].x(), m.x[n].y())));
+  return {rec, raw};
+}
+
+}  // namespace
+
+TEST_CASE("ZFM mesh: a disk meshed by CGAL keeps its area and the angle bound", "[zfm]") {
+  TriangleMesh m = disk_mesh(0.02);
+  double area = 0, qmin = 1;
+  for (size_t e = 0; e < m.elements(); ++e) {
+    area += element_geometry(m, e, false).area;
+    qmin = std::min(qmin, element_quality(m, e));
+  }
+  std::printf("disk mesh h = 0.02: %zu nodes, %zu triangles, area error %.2e, min quality %.3f\n", m.nodes(),
+              m.elements(), area / (M_PI * 0.09) - 1, qmin);
+  CHECK(std::fabs(area / (M_PI * 0.09) - 1) < 2e-3);
+  CHECK(qmin > 0.3);
+  // A ring (a disk minus a disk) stays empty inside.
+  Grid g = unit_box(16);
+  TriangleMesh ring = mesh_region(*make_combination(ShapeSet::difference_of, {make_disk({0.5, 0.5}, 0.3), make_disk({0.5, 0.5}, 0.15)}), g, 0.02, 25.0);
+  double ring_area = 0;
+  for (size_t e = 0; e < ring.elements(); ++e) ring_area += element_geometry(ring, e, false).area;
+  CHECK(std::fabs(ring_area / (M_PI * (0.09 - 0.0225)) - 1) < 3e-3);
+}
+
+TEST_CASE("ZZ recovery: exact for a linear field, one order above the element values for a quadratic", "[zfm]") {
+  auto linear = [](double x, double y) { return 1.5 - 2.0 * x + 0.7 * y; };
+  auto quadratic = [](double x, double y) { return std::sin(2 * x) * std::cos(3 * y) + x * y; };
+  CHECK(recovery_errors(disk_mesh(0.05), linear)[0] < 1e-12);
+  std::array<double, 2> coarse = recovery_errors(disk_mesh(0.04), quadratic), fine = recovery_errors(disk_mesh(0.02), quadratic);
+  double rec_order = test::order(coarse[0], fine[0]), raw_order = test::order(coarse[1], fine[1]);
+  std::printf("ZZ on a smooth field: recovered %.3e -> %.3e (order %.2f), element %.3e -> %.3e (order %.2f)\n", coarse[0],
+              fine[0], rec_order, coarse[1], fine[1], raw_order);
+  CHECK(fine[0] < 0.25 * fine[1]);
+  CHECK(rec_order > raw_order + 0.5);
+}
+
+TEST_CASE("Volume correction: a dilated mesh returns to det A = 1; an area-preserving one is left alone", "[zfm]") {
+  TriangleMesh m = disk_mesh(0.03);
+  std::vector<std::array<bool, 2>> free(m.nodes(), {false, false});
+  for (size_t n = 0; n < m.nodes(); ++n) {  // a non-uniform dilation, up to 3 % in area
+    Point2 d = m.X[n] - Point2(0.5, 0.5);
+    m.x[n] = m.X[n] + 0.015 * d * (1 + d.x());
+  }
+  VolumeCorrectionReport rep = correct_volume(m, free, false, VolumeMeasure::element);
+  std::printf("dilation: ||det A - 1|| %.3e -> %.3e in %d iterations, max correction %.3e\n", rep.initial_error,
+              rep.final_error, rep.iterations, rep.max_displacement);
+  CHECK(rep.initial_error > 1e-2);
+  CHECK(rep.final_error < 1e-10);
+
+  TriangleMesh s = disk_mesh(0.03);  // a simple shear keeps every element's area
+  for (size_t n = 0; n < s.nodes(); ++n) s.x[n] = s.X[n] + Point2(0.3 * s.X[n].y(), 0.0);
+  CHECK(correct_volume(s, free, false, VolumeMeasure::element).max_displacement < 1e-13);
+
+  // A small divergence-free displacement (from a stream function): its P1 interpolant
+  // changes the element areas only by the interpolation error, so the correction must
+  // be a small fraction of the displacement and shrink as the mesh is refined. (The
+  // max over the nodes shrinks at order about 0.7 here, measured, slower than the O(h)
+  // of the interior estimate: the largest corrections sit at the boundary.)
+  std::vector<double> ratio;
+  for (double h : {0.04, 0.02, 0.01}) {
+    TriangleMesh w = disk_mesh(h);
+    std::vector<std::array<bool, 2>> none(w.nodes(), {false, false});
+    const double a = 1e-3;
+    double moved = 0;
+    for (size_t n = 0; n < w.nodes(); ++n) {
+      double x = w.X[n].x(), y = w.X[n].y();
+      Point2 d(a * M_PI * std::sin(M_PI * x) * std::cos(M_PI * y), -a * M_PI * std::cos(M_PI * x) * std::sin(M_PI * y));
+      w.x[n] = w.X[n] + d;
+      moved = std::max(moved, d.norm());
+    }
+    VolumeCorrectionReport wr = correct_volume(w, none, false, VolumeMeasure::element);
+    std::printf("divergence-free displacement %.2e, h = %.2f: correction %.2e\n", moved, h, wr.max_displacement);
+    ratio.push_back(wr.max_displacement / moved);
+  }
+  for (size_t k = 0; k < ratio.size(); ++k) {
+    CHECK(ratio[k] < 0.05);
+    if (k > 0) CHECK(ratio[k] < 0.8 * ratio[k - 1]);
+  }
+}
+
+TEST_CASE("ZFM Couette sandwich: within 2 % of V at 64 cells", "[zfm]") {
+  auto e64 = test::couette_errors(64, "zfm");
+  std::printf("Couette sandwich (ZFM), 64 cells: |u - u_exact|max / V = %.4f at t = 4, %.4f at t = 4.8\n", e64[0], e64[1]);
+  CHECK(e64[0] <= 0.02);
+  CHECK(e64[1] <= 0.02);
+}
+
+TEST_CASE("ZFM Couette sandwich: order >= 0.9 from 64 to 128 cells (does not hold yet)", "[zfm][long]") {
+  auto e64 = test::couette_errors(64, "zfm"), e128 = test::couette_errors(128, "zfm");
+  std::printf("Couette sandwich (ZFM)  cells   t = 4     t = 4.8   (|u - u_exact|max / V)\n");
+  std::printf("                          64  %.4f    %.4f\n", e64[0], e64[1]);
+  std::printf("                         128  %.4f    %.4f\n", e128[0], e128[1]);
+  std::printf("observed order               %.3f     %.3f\n", test::order(e64[0], e128[0]), test::order(e64[1], e128[1]));
+  for (int k = 0; k < 2; ++k) CHECK(test::order(e64[k], e128[k]) >= 0.9);
+}
+
+TEST_CASE("ZFM rigid rotation: no stress, no area drift over one turn", "[zfm]") {
+  std::vector<double> worst;
+  for (int n : {64, 128}) {
+    Scene sc = test::scene("disk_rigid_rotation",
+                           {"grid.nx=" + std::to_string(n), "grid.ny=" + std::to_string(n), "solid.backend=zfm"});
+    Simulation sim(sc, make_solid(sc));
+    double w = 0;
+    while (sim.time() < sc.t_end - 1e-12) {
+      sim.step(sim.next_dt());
+      w = std::max(w, sim.solid().diagnostics(false).max_stress);
+    }
+    double drift = sim.solid().diagnostics(false).volume_change;
+    std::printf("ZFM rigid rotation %d^2: max |sigma| / mu_s = %.3e, area drift %.3e\n", n, w, drift);
+    worst.push_back(w);
+    CHECK(std::fabs(drift) <= 1e-3);
+  }
+  CHECK(worst[1] <= 1e-2);
+  CHECK(worst[1] < worst[0]);
+}

@@ -1,0 +1,41 @@
+#pragma once
+/// \file mesh_generation.hpp
+/// Meshing a solid's resting shape for ZFM with CGAL's 2D constrained Delaunay
+/// triangulation and Delaunay refinement (`refine_Delaunay_mesh_2`, Shewchuk's
+/// algorithm): every triangle has its smallest angle above the bound (<= ~30 degrees
+/// is guaranteed to terminate) and its longest edge below the size h.
+///
+/// The boundary comes from the shape's signed distance, clipped to the domain box: its
+/// zero contour on a sampling grid 8 times finer than h (marching squares, contour.hpp),
+/// points within a quarter sample of a domain side snapped onto it, then resampled at
+/// about h between locked points (corners, where the boundary leaves a domain side).
+/// Shapes with holes and several pieces come out as several loops; triangles are kept
+/// when their centroid is inside the shape, so holes stay empty.
+#include <functional>
+#include <vector>
+
+#include "grid.hpp"
+#include "shape.hpp"
+#include "triangle_mesh.hpp"
+
+namespace fsiv {
+
+/// A closed boundary loop (the first point is not repeated).
+using Loop = std::vector<Point2>;
+
+/// The loops of `region` clipped to the grid's domain, resampled at spacing about h.
+std::vector<Loop> shape_boundary(const Shape& region, const Grid& grid, double h);
+
+/// Triangulates the loops; keeps the triangles whose centroid satisfies `inside`.
+/// x = X = the node positions; `side` is left empty (mark_sides fills it).
+TriangleMesh mesh_loops(const std::vector<Loop>& loops, const std::function<bool(const Point2&)>& inside, double h,
+                        double min_angle_degrees);
+
+/// shape_boundary + mesh_loops + mark_sides. Throws std::runtime_error if the shape does
+/// not intersect the domain or gives no triangle.
+TriangleMesh mesh_region(const Shape& region, const Grid& grid, double h, double min_angle_degrees);
+
+/// Sets m.side from the reference positions: bit k when the node lies on Side k.
+void mark_sides(TriangleMesh& m, const Grid& grid);
+
+}  // namespace fsiv

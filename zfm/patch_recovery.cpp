@@ -1,0 +1,62 @@
+#include "patch_recovery.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <stdexcept>
+
+namespace fsiv {
+
+PatchRecovery::PatchRecovery(const TriangleMesh& m) : PatchRecovery(m, node_elements(m), boundary_edges(m)) {}
+
+PatchRecovery::PatchRecovery(const TriangleMesh& m, const std::vector<std::vector<int>>& around,
+                             const std::vector<std::array<int, 2>>& edges)
+    : weights_(m.nodes()) {
+  std::vector<bool> on_boundary(m.nodes(), false);
+  for (const auto& e : edges) on_boundary[e[0]] = on_boundary[e[1]] = true;
+  std::vector<Point2> centroid(m.elements());
+  for (size_t e = 0; e < m.elements(); ++e)
+    centroid[e] = (m.x[m.tri[e][0]] + m.x[m.tri[e][1]] + m.x[m.tri[e][2]]) / 3.0;
+
+  for (size_t n = 0; n < m.nodes(); ++n) {
+    if (around[n].empty()) continue;
+    // Fit over a patch; widen to the two-ring if the node is on the boundary or the
+    // normal matrix is poorly conditioned.
+    auto fit = [&](const std::vector<int>& patch) -> bool {
+      double h = 0;
+      for (int e : patch) h = std::max(h, (centroid[e] - m.x[n]).norm());
+      if (patch.size() < 3 || h == 0) return false;
+      Eigen::MatrixXd P(patch.size(), 3);
+      for (size_t k = 0; k < patch.size(); ++k) {
+        Point2 d = (centroid[patch[k]] - m.x[n]) / h;
+        P.row(k) << 1.0, d.x(), d.y();
+      }
+      Eigen::Matrix3d normal = P.transpose() * P;
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(normal, Eigen::EigenvaluesOnly);
+      if (eig.eigenvalues()(0) < 1e-6 * eig.eigenvalues()(2)) return false;
+      // a = (P^T P)^-1 P^T s, so a0 = e0^T (P^T P)^-1 P^T s: the weights are row 0.
+      Eigen::RowVectorXd w = normal.ldlt().solve(Eigen::Vector3d::UnitX()).transpose() * P.transpose();
+      weights_[n].clear();
+      for (size_t k = 0; k < patch.size(); ++k) weights_[n].push_back({patch[k], w(k)});
+      return true;
+    };
+    if (!on_boundary[n] && fit(around[n])) continue;
+    std::vector<int> ring2;
+    for (int e : around[n])
+      for (int v : m.tri[e]) ring2.insert(ring2.end(), around[v].begin(), around[v].end());
+    std::sort(ring2.begin(), ring2.end());
+    ring2.erase(std::unique(ring2.begin(), ring2.end()), ring2.end());
+    if (!fit(ring2)) {  // a lone or sliver patch: the plain average
+      weights_[n].clear();
+      for (int e : around[n]) weights_[n].push_back({e, 1.0 / around[n].size()});
+    }
+  }
+}
+
+std::vector<double> PatchRecovery::recover(const std::vector<double>& values) const {
+  std::vector<double> nodal(weights_.size(), 0.0);
+  for (size_t n = 0; n < weights_.size(); ++n)
+    for (const Weight& w : weights_[n]) nodal[n] += w.w * values.at(w.element);
+  return nodal;
+}
+
+}  // namespace fsiv

@@ -1,0 +1,172 @@
+#include "volume_correction.hpp"
+
+#include <Eigen/CholmodSupport>
+#include <Eigen/SparseCore>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace fsiv {
+namespace {
+
+using Sparse = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
+
+/// V_e and its gradient with respect to the six coordinates of the element's nodes.
+double element_volume(const TriangleMesh& m, size_t e, bool axisymmetric, std::array<double, 6>* grad) {
+  const auto& t = m.tri[e];
+  const Point2 &a = m.x[t[0]], &b = m.x[t[1]], &c = m.x[t[2]];
+  double area = 0.5 * twice_area(a, b, c);
+  // d area / d(x_k, y_k) = 0.5 (y_{k+1} - y_{k+2}, x_{k+2} - x_{k+1})
+  std::array<Point2, 3> p{a, b, c};
+  double rbar = axisymmetric ? (a.x() + b.x() + c.x()) / 3.0 : 1.0;
+  if (grad)
+    for (int k = 0; k < 3; ++k) {
+      const Point2 &p1 = p[(k + 1) % 3], &p2 = p[(k + 2) % 3];
+      (*grad)[2 * k] = 0.5 * (p1.y() - p2.y()) * rbar + (axisymmetric ? area / 3.0 : 0.0);
+      (*grad)[2 * k + 1] = 0.5 * (p2.x() - p1.x()) * rbar;
+    }
+  return area * rbar;
+}
+
+double reference_volume(const TriangleMesh& m, size_t e, bool axisymmetric) {
+  const auto& t = m.tri[e];
+  double area = 0.5 * twice_area(m.X[t[0]], m.X[t[1]], m.X[t[2]]);
+  return axisymmetric ? area * (m.X[t[0]].x() + m.X[t[1]].x() + m.X[t[2]].x()) / 3.0 : area;
+}
+
+/// The residuals r and (when `entries`) their gradients over the free coordinates.
+double residuals(const TriangleMesh& m, bool axisymmetric, VolumeMeasure measure, const std::vector<int>* dof,
+                 Eigen::VectorXd& r, std::vector<Eigen::Triplet<double, int>>* entries) {
+  const bool nodal = measure == VolumeMeasure::nodal;
+  const size_t rows = nodal ? m.nodes() : m.elements();
+  std::vector<double> v(rows, 0.0), v0(rows, 0.0);
+  std::vector<std::array<double, 6>> grads(m.elements());
+  for (size_t e = 0; e < m.elements(); ++e) {
+    double ve = element_volume(m, e, axisymmetric, &grads[e]), v0e = reference_volume(m, e, axisymmetric);
+    if (nodal)
+      for (int n : m.tri[e]) {
+        v[n] += ve / 3;
+        v0[n] += v0e / 3;
+      }
+    else {
+      v[e] = ve;
+      v0[e] = v0e;
+    }
+  }
+  r.resize(static_cast<Eigen::Index>(rows));
+  double total = 0;
+  for (size_t k = 0; k < rows; ++k) {
+    r(static_cast<Eigen::Index>(k)) = v0[k] > 0 ? (v[k] - v0[k]) / std::sqrt(v0[k]) : 0.0;
+    total += v0[k];
+  }
+  if (entries)
+    for (size_t e = 0; e < m.elements(); ++e)
+      for (int k = 0; k < 3; ++k)
+        for (int c = 0; c < 2; ++c) {
+          int d = (*dof)[2 * m.tri[e][k] + c];
+          if (d < 0) continue;
+          if (nodal) {
+            for (int n : m.tri[e])
+              if (v0[n] > 0) entries->emplace_back(n, d, grads[e][2 * k + c] / 3 / std::sqrt(v0[n]));
+          } else {
+            entries->emplace_back(static_cast<int>(e), d, grads[e][2 * k + c] / std::sqrt(v0[e]));
+          }
+        }
+  return total;
+}
+
+}  // namespace
+
+double volume_error(const TriangleMesh& m, bool axisymmetric, VolumeMeasure measure) {
+  Eigen::VectorXd r;
+  double total = residuals(m, axisymmetric, measure, nullptr, r, nullptr);
+  return total > 0 ? std::sqrt(r.squaredNorm() / total) : 0.0;
+}
+
+struct VolumeCorrector::Factor {
+  Eigen::CholmodSimplicialLLT<Sparse> llt;
+  bool analysed = false, factored = false;
+  size_t elements = 0;
+  int dofs = 0;
+};
+
+VolumeCorrector::VolumeCorrector(double max_step, VolumeMeasure measure)
+    : factor_(std::make_unique<Factor>()), max_step_(max_step), measure_(measure) {}
+VolumeCorrector::~VolumeCorrector() = default;
+VolumeCorrector::VolumeCorrector(VolumeCorrector&&) noexcept = default;
+VolumeCorrector& VolumeCorrector::operator=(VolumeCorrector&&) noexcept = default;
+void VolumeCorrector::reset() { factor_ = std::make_unique<Factor>(); }
+
+VolumeCorrectionReport correct_volume(TriangleMesh& m, const std::vector<std::array<bool, 2>>& fixed,
+                                      bool axisymmetric, VolumeMeasure measure, double tolerance, int max_iterations) {
+  return VolumeCorrector(std::numeric_limits<double>::infinity(), measure)
+      .correct(m, fixed, axisymmetric, tolerance, max_iterations);
+}
+
+VolumeCorrectionReport VolumeCorrector::correct(TriangleMesh& m, const std::vector<std::array<bool, 2>>& fixed,
+                                                bool axisymmetric, double tolerance, int max_iterations) {
+  VolumeCorrectionReport rep;
+  rep.initial_error = rep.final_error = volume_error(m, axisymmetric, measure_);
+  // Free coordinates, numbered.
+  std::vector<int> dof(2 * m.nodes(), -1);
+  int ndof = 0;
+  for (size_t n = 0; n < m.nodes(); ++n)
+    for (int c = 0; c < 2; ++c)
+      if (!fixed[n][c]) dof[2 * n + c] = ndof++;
+  if (ndof == 0) return rep;
+  const std::vector<Point2> start = m.x;
+
+  if (factor_->elements != m.elements() || factor_->dofs != ndof) reset();
+  factor_->elements = m.elements();
+  factor_->dofs = ndof;
+  auto& llt = factor_->llt;
+  while (rep.final_error > tolerance && rep.iterations < max_iterations) {
+    std::vector<Eigen::Triplet<double, int>> entries;
+    Eigen::VectorXd r;
+    residuals(m, axisymmetric, measure_, &dof, r, &entries);
+    Sparse G(static_cast<int>(r.size()), ndof);
+    G.setFromTriplets(entries.begin(), entries.end());
+    {
+      Sparse N = Sparse(G.transpose()) * G;
+      Eigen::VectorXd diag = N.diagonal();
+      for (int d = 0; d < ndof; ++d) N.coeffRef(d, d) += 1e-6 * diag(d) + 1e-300;
+      if (!factor_->analysed) {
+        llt.analyzePattern(N);
+        factor_->analysed = true;
+      }
+      llt.factorize(N);
+      if (llt.info() != Eigen::Success) throw std::runtime_error("ZFM volume correction: CHOLMOD could not factor G^T G");
+      factor_->factored = true;
+    }
+    Eigen::VectorXd dx = llt.solve(-(G.transpose() * r));
+    // Trust region: no node moves more than max_step in one iteration. Directions that
+    // G barely sees (where it is close to rank deficient) would otherwise take large
+    // moves for a tiny gain, and the grid's velocity never brings such element-scale
+    // distortions back.
+    double largest = 0;
+    for (size_t n = 0; n < m.nodes(); ++n) {
+      double d2 = 0;
+      for (int c = 0; c < 2; ++c)
+        if (int d = dof[2 * n + c]; d >= 0) d2 += dx(d) * dx(d);
+      largest = std::max(largest, std::sqrt(d2));
+    }
+    if (largest > max_step_) dx *= max_step_ / largest;
+    const std::vector<Point2> before = m.x;
+    for (size_t n = 0; n < m.nodes(); ++n)
+      for (int c = 0; c < 2; ++c)
+        if (int d = dof[2 * n + c]; d >= 0) m.x[n][c] += dx(d);
+    double err = volume_error(m, axisymmetric, measure_);
+    ++rep.iterations;
+    if (!(err < rep.final_error)) {  // no progress (at the least-squares minimum): undo
+      m.x = before;
+      break;
+    }
+    bool stalled = err > 0.9 * rep.final_error;  // at the least-squares floor
+    rep.final_error = err;
+    if (stalled) break;
+  }
+  for (size_t n = 0; n < m.nodes(); ++n) rep.max_displacement = std::max(rep.max_displacement, (m.x[n] - start[n]).norm());
+  return rep;
+}
+
+}  // namespace fsiv

@@ -1,0 +1,483 @@
+#include "zfm_solid.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <stdexcept>
+#include <string>
+
+#include "mesh_generation.hpp"
+#include "patch_recovery.hpp"
+
+namespace fsiv {
+namespace {
+
+class Stopwatch {
+ public:
+  explicit Stopwatch(double& sink) : sink_(sink), start_(std::chrono::steady_clock::now()) {}
+  ~Stopwatch() { sink_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+  Stopwatch(const Stopwatch&) = delete;
+  Stopwatch& operator=(const Stopwatch&) = delete;
+
+ private:
+  double& sink_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+double segment_distance(const Point2& p, const Point2& a, const Point2& b) {
+  Point2 ab = b - a;
+  double l2 = ab.squaredNorm();
+  double s = l2 > 0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
+  return (p - a - s * ab).norm();
+}
+
+}  // namespace
+
+ZfmSolid::ZfmSolid(const Scene& scene)
+    : grid_(scene.grid), bc_(scene.grid, scene.boundary), tools_(grid_, bc_), eps_(scene.interface_half_width),
+      rho_s_(scene.fluids.front().density), h_(scene.zfm.mesh_size * scene.grid.min_spacing()), settings_(scene.zfm),
+      split_coupling_(scene.solid_coupling == "split") {
+  if (split_coupling_ && grid_.axisymmetric())
+    throw SceneError(scene.file, 0, "solid.coupling", "the split form is planar only; use \"conservative\"");
+  for (const SolidBodySpec& spec : scene.solid_bodies) {
+    Body b{spec, {}, {}, {}, VolumeCorrector(0.02 * h_, VolumeMeasure::nodal), {}, 0, 0, CellField(grid_), CellStress(grid_), {}, 0, 0, 0};
+    try {
+      b.mesh = mesh_region(*spec.region, grid_, h_, settings_.min_angle);
+    } catch (const std::runtime_error& e) {
+      throw SceneError(scene.file, 0, "solid.bodies." + spec.name + ".region", e.what());
+    }
+    set_topology(b);
+    refresh(b);
+    b.volume0 = body_volume(b);
+    bodies_.push_back(std::move(b));
+  }
+}
+
+double ZfmSolid::max_stable_dt() const {
+  double dt = std::numeric_limits<double>::infinity();
+  for (const Body& b : bodies_) dt = std::min(dt, grid_.min_spacing() / 3.0 * std::sqrt(rho_s_ / b.spec.shear_modulus));
+  return dt;
+}
+
+std::array<bool, 2> ZfmSolid::held(unsigned bits) const {
+  // A node on a no-slip wall is held in both coordinates; on a free-slip wall or the axis
+  // in the normal one; on a periodic or outflow side it is free.
+  std::array<bool, 2> fixed{false, false};
+  for (Side s : all_sides()) {
+    if (!(bits & (1u << static_cast<int>(s)))) continue;
+    BoundaryKind k = bc_.side(s).kind;
+    int normal = (s == Side::left || s == Side::right) ? 0 : 1;
+    if (k == BoundaryKind::no_slip || k == BoundaryKind::moving_wall) fixed = {true, true};
+    if (k == BoundaryKind::free_slip || k == BoundaryKind::axis) fixed[normal] = true;
+  }
+  return fixed;
+}
+
+std::vector<double> ZfmSolid::image_shifts_x() const {
+  if (!bc_.periodic_x()) return {0.0};
+  double L = grid_.x1() - grid_.x0;
+  return {-L, 0.0, L};
+}
+
+std::vector<double> ZfmSolid::image_shifts_y() const {
+  if (!bc_.periodic_y()) return {0.0};
+  double L = grid_.y1() - grid_.y0;
+  return {-L, 0.0, L};
+}
+
+void ZfmSolid::fill_velocity_ghosts(CellField& uc, CellField& vc) const {
+  // Zero gradient or periodic first; then the wall rules: at a no-slip wall both
+  // components are odd (zero on the wall), at a free-slip wall or the axis the normal one.
+  bc_.fill_ghosts(uc);
+  bc_.fill_ghosts(vc);
+  const Grid& g = grid_;
+  const int G = CellField::ghost;
+  for (Side s : all_sides()) {
+    BoundaryKind k = bc_.side(s).kind;
+    bool wall = k == BoundaryKind::no_slip || k == BoundaryKind::moving_wall;
+    bool slip = k == BoundaryKind::free_slip || k == BoundaryKind::axis;
+    if (!wall && !slip) continue;
+    bool vertical = s == Side::left || s == Side::right;
+    for (CellField* f : {&uc, &vc}) {
+      bool normal = (f == &uc) == vertical;
+      if (!wall && !normal) continue;
+      for (int d = 1; d <= G; ++d) {
+        if (s == Side::left)
+          for (int j = -G; j < g.ny + G; ++j) (*f)(-d, j) = -(*f)(d - 1, j);
+        if (s == Side::right)
+          for (int j = -G; j < g.ny + G; ++j) (*f)(g.nx - 1 + d, j) = -(*f)(g.nx - d, j);
+        if (s == Side::bottom)
+          for (int i = -G; i < g.nx + G; ++i) (*f)(i, -d) = -(*f)(i, d - 1);
+        if (s == Side::top)
+          for (int i = -G; i < g.nx + G; ++i) (*f)(i, g.ny - 1 + d) = -(*f)(i, g.ny - d);
+      }
+    }
+  }
+}
+
+Point2 ZfmSolid::velocity_at(const CellField& uc, const CellField& vc, Point2 p) const {
+  const Grid& g = grid_;
+  auto wrap = [](double v, double lo, double hi) {
+    double len = hi - lo;
+    return lo + std::fmod(std::fmod(v - lo, len) + len, len);
+  };
+  if (bc_.periodic_x()) p.x() = wrap(p.x(), g.x0, g.x1());
+  if (bc_.periodic_y()) p.y() = wrap(p.y(), g.y0, g.y1());
+  double s = (p.x() - g.x0) / g.dx - 0.5, t = (p.y() - g.y0) / g.dy - 0.5;
+  int i = std::clamp(static_cast<int>(std::floor(s)), -1, g.nx - 1), j = std::clamp(static_cast<int>(std::floor(t)), -1, g.ny - 1);
+  double a = std::clamp(s - i, 0.0, 1.0), c = std::clamp(t - j, 0.0, 1.0);
+  auto at = [&](const CellField& f) {
+    return (1 - a) * (1 - c) * f(i, j) + a * (1 - c) * f(i + 1, j) + (1 - a) * c * f(i, j + 1) + a * c * f(i + 1, j + 1);
+  };
+  return {at(uc), at(vc)};
+}
+
+void ZfmSolid::set_topology(Body& b) const {
+  b.edges = boundary_edges(b.mesh);
+  b.around = node_elements(b.mesh);
+  b.corrector.reset();
+}
+
+void ZfmSolid::refresh(Body& b) {
+  update_signed_distance(b);
+  update_stress(b);
+}
+
+void ZfmSolid::update_signed_distance(Body& b) {
+  Stopwatch sw(timings_.transfer);
+  const Grid& g = grid_;
+  const TriangleMesh& m = b.mesh;
+  const double band = 2 * eps_ + 4 * std::max(g.dx, g.dy);
+  CellField& phi = b.phi_s;
+  phi.fill(band);
+  const auto& edges = b.edges;
+  const auto sx = image_shifts_x(), sy = image_shifts_y();
+  for (const auto& e : edges) {
+    if (m.side[e[0]] & m.side[e[1]]) continue;  // on a domain side: not a solid-fluid interface
+    for (double ox : sx)
+      for (double oy : sy) {
+        Point2 a = m.x[e[0]] + Point2(ox, oy), c = m.x[e[1]] + Point2(ox, oy);
+        int i0 = std::max(0, static_cast<int>(std::floor((std::min(a.x(), c.x()) - band - g.x0) / g.dx)));
+        int i1 = std::min(g.nx - 1, static_cast<int>(std::ceil((std::max(a.x(), c.x()) + band - g.x0) / g.dx)));
+        int j0 = std::max(0, static_cast<int>(std::floor((std::min(a.y(), c.y()) - band - g.y0) / g.dy)));
+        int j1 = std::min(g.ny - 1, static_cast<int>(std::ceil((std::max(a.y(), c.y()) + band - g.y0) / g.dy)));
+        for (int j = j0; j <= j1; ++j)
+          for (int i = i0; i <= i1; ++i)
+            phi(i, j) = std::min(phi(i, j), segment_distance(Point2(g.x_cell(i), g.y_cell(j)), a, c));
+      }
+  }
+  // Inside where a horizontal ray crosses the boundary an odd number of times.
+  std::vector<double> cross;
+  for (int j = 0; j < g.ny; ++j) {
+    const double y = g.y_cell(j);
+    for (double ox : sx)
+      for (double oy : sy) {
+        cross.clear();
+        for (const auto& e : edges) {
+          Point2 a = m.x[e[0]] + Point2(ox, oy), c = m.x[e[1]] + Point2(ox, oy);
+          if ((a.y() <= y) != (c.y() <= y)) cross.push_back(a.x() + (y - a.y()) * (c.x() - a.x()) / (c.y() - a.y()));
+        }
+        std::sort(cross.begin(), cross.end());
+        for (size_t k = 0; k + 1 < cross.size(); k += 2) {
+          int i0 = std::max(0, static_cast<int>(std::ceil((cross[k] - g.x0) / g.dx - 0.5)));
+          int i1 = std::min(g.nx - 1, static_cast<int>(std::floor((cross[k + 1] - g.x0) / g.dx - 0.5)));
+          for (int i = i0; i <= i1; ++i) phi(i, j) = -std::abs(phi(i, j));
+        }
+      }
+  }
+}
+
+void ZfmSolid::update_stress(Body& b) {
+  const TriangleMesh& m = b.mesh;
+  const bool axi = grid_.axisymmetric();
+  const double mu = b.spec.shear_modulus;
+  std::array<std::vector<double>, 4> element;
+  for (auto& c : element) c.resize(m.elements());
+  {
+    Stopwatch sw(timings_.fe_stress);
+    for (size_t e = 0; e < m.elements(); ++e) {
+      ElementStrain s = element_strain(m, e, axi);
+      Eigen::Matrix2d AAt = s.A * s.A.transpose();
+      element[0][e] = mu * (AAt(0, 0) - 1);
+      element[1][e] = mu * (AAt(1, 1) - 1);
+      element[2][e] = mu * AAt(0, 1);
+      element[3][e] = axi ? mu * (s.hoop * s.hoop - 1) : 0.0;
+    }
+  }
+  {
+    Stopwatch sw(timings_.recovery);
+    PatchRecovery zz(m, b.around, b.edges);
+    b.nodal_stress.assign(m.nodes(), {0, 0, 0, 0});
+    for (int c = 0; c < 4; ++c) {
+      std::vector<double> nodal = zz.recover(element[c]);
+      for (size_t n = 0; n < m.nodes(); ++n) b.nodal_stress[n][c] = nodal[n];
+    }
+  }
+  Stopwatch sw(timings_.transfer);
+  const Grid& g = grid_;
+  CellStress& s = b.cell_stress;
+  for (CellField* f : {&s.xx, &s.yy, &s.xy, &s.tt}) f->fill(0.0);
+  std::array<CellField*, 4> comp{&s.xx, &s.yy, &s.xy, &s.tt};
+  const auto sx = image_shifts_x(), sy = image_shifts_y();
+  for (size_t e = 0; e < m.elements(); ++e) {
+    const auto& t = m.tri[e];
+    for (double ox : sx)
+      for (double oy : sy) {
+        Point2 shift(ox, oy);
+        double xlo = std::min({m.x[t[0]].x(), m.x[t[1]].x(), m.x[t[2]].x()}) + ox;
+        double xhi = std::max({m.x[t[0]].x(), m.x[t[1]].x(), m.x[t[2]].x()}) + ox;
+        double ylo = std::min({m.x[t[0]].y(), m.x[t[1]].y(), m.x[t[2]].y()}) + oy;
+        double yhi = std::max({m.x[t[0]].y(), m.x[t[1]].y(), m.x[t[2]].y()}) + oy;
+        int i0 = std::max(0, static_cast<int>(std::ceil((xlo - g.x0) / g.dx - 0.5)));
+        int i1 = std::min(g.nx - 1, static_cast<int>(std::floor((xhi - g.x0) / g.dx - 0.5)));
+        int j0 = std::max(0, static_cast<int>(std::ceil((ylo - g.y0) / g.dy - 0.5)));
+        int j1 = std::min(g.ny - 1, static_cast<int>(std::floor((yhi - g.y0) / g.dy - 0.5)));
+        for (int j = j0; j <= j1; ++j)
+          for (int i = i0; i <= i1; ++i) {
+            auto l = barycentric(m, e, Point2(g.x_cell(i), g.y_cell(j)) - shift);
+            if (std::min({l[0], l[1], l[2]}) < -1e-12) continue;
+            for (int c = 0; c < 4; ++c)
+              (*comp[c])(i, j) =
+                  l[0] * b.nodal_stress[t[0]][c] + l[1] * b.nodal_stress[t[1]][c] + l[2] * b.nodal_stress[t[2]][c];
+          }
+      }
+  }
+  const double band = eps_ + 2 * std::max(g.dx, g.dy);
+  const int sweeps = static_cast<int>(std::ceil(2 * band / g.min_spacing())) + 2;
+  for (CellField* f : comp) tools_.extend(b.phi_s, *f, band, sweeps);
+}
+
+double ZfmSolid::body_volume(const Body& b) const {
+  double v = 0;
+  for (size_t e = 0; e < b.mesh.elements(); ++e) {
+    ElementGeometry eg = element_geometry(b.mesh, e, grid_.axisymmetric());
+    v += eg.area * eg.rbar;
+  }
+  return grid_.axisymmetric() ? 2 * M_PI * v : v;
+}
+
+void ZfmSolid::signed_distance(CellField& phi_s) const {
+  phi_s.fill(std::numeric_limits<double>::max());
+  for (const Body& b : bodies_)
+    for_each_cell(grid_, [&](int i, int j) { phi_s(i, j) = std::min(phi_s(i, j), b.phi_s(i, j)); });
+}
+
+void ZfmSolid::add_coupling_force(const FluidState& state, VelocityField& accel) const {
+  for (const Body& b : bodies_) {
+    if (split_coupling_)
+      add_split_coupling(grid_, bc_, b.cell_stress, b.phi_s, eps_, state.density, accel);
+    else
+      add_conservative_coupling(grid_, bc_, b.cell_stress, b.phi_s, eps_, state.density, accel);
+  }
+}
+
+void ZfmSolid::advance(const FluidState& state, double dt) {
+  CellField uc(grid_), vc(grid_);
+  cell_velocity(grid_, state.velocity, uc, vc);
+  max_velocity_inside_ = 0.0;
+  for (Body& b : bodies_) {
+    for_each_cell(grid_, [&](int i, int j) {
+      if (b.phi_s(i, j) < 0) max_velocity_inside_ = std::max(max_velocity_inside_, std::hypot(uc(i, j), vc(i, j)));
+    });
+    TriangleMesh& m = b.mesh;
+    {
+      Stopwatch sw(timings_.interpolation);
+      // The solid side's velocity, extended linearly across the interface: the velocity
+      // gradient jumps there (the solid carries part of the shear), and interpolating
+      // across that kink would shear the outermost layer of elements by O(1).
+      CellField ue = uc, ve = vc;
+      const double band = 3 * std::max(grid_.dx, grid_.dy);
+      tools_.extend(b.phi_s, ue, band, 16, true);
+      tools_.extend(b.phi_s, ve, band, 16, true);
+      fill_velocity_ghosts(ue, ve);
+      std::vector<Point2> velocity(m.nodes());
+      auto constrained = [&](size_t n, Point2 u) {
+        auto fixed = held(m.side[n]);
+        for (int c = 0; c < 2; ++c)
+          if (fixed[c]) u[c] = 0.0;
+        return u;
+      };
+      for (size_t n = 0; n < m.nodes(); ++n) velocity[n] = constrained(n, velocity_at(ue, ve, m.x[n]));
+      if (b.velocity_prev.size() == m.nodes() && b.dt_prev > 0) {
+        double r = dt / b.dt_prev;
+        for (size_t n = 0; n < m.nodes(); ++n) m.x[n] += dt * ((1 + 0.5 * r) * velocity[n] - 0.5 * r * b.velocity_prev[n]);
+      } else {
+        for (size_t n = 0; n < m.nodes(); ++n)
+          m.x[n] += dt * constrained(n, velocity_at(ue, ve, m.x[n] + 0.5 * dt * velocity[n]));
+      }
+      b.velocity_prev = std::move(velocity);
+      b.dt_prev = dt;
+    }
+    for (const Point2& p : m.x)
+      if (!std::isfinite(p.x()) || !std::isfinite(p.y()))
+        throw std::runtime_error("ZFM: a node of body '" + b.spec.name + "' is not finite at t = " +
+                                 std::to_string(state.t + dt));
+    if (settings_.volume_correction) {
+      Stopwatch sw(timings_.volume_correction);
+      std::vector<std::array<bool, 2>> fixed(m.nodes());
+      for (size_t n = 0; n < m.nodes(); ++n) fixed[n] = held(m.side[n]);
+      VolumeCorrectionReport rep = b.corrector.correct(m, fixed, grid_.axisymmetric(), 1e-10, 2);
+      b.last_correction = rep.max_displacement;
+      b.last_volume_error = rep.final_error;
+    } else {
+      b.last_volume_error = volume_error(m, grid_.axisymmetric(), VolumeMeasure::nodal);
+    }
+    maintain_quality(b, state.t + dt);
+    refresh(b);
+  }
+}
+
+void ZfmSolid::maintain_quality(Body& b, double t) {
+  Stopwatch sw(timings_.quality);
+  const TriangleMesh& m = b.mesh;
+  size_t worst = 0;
+  double q = std::numeric_limits<double>::infinity();
+  for (size_t e = 0; e < m.elements(); ++e)
+    if (double qe = element_quality(m, e); qe < q) {
+      q = qe;
+      worst = e;
+    }
+  if (q >= settings_.remesh_quality) return;
+  if (!settings_.remesh)
+    throw std::runtime_error("ZFM: element " + std::to_string(worst) + " of body '" + b.spec.name + "' has quality " +
+                             std::to_string(q) + (q <= 0 ? " (inverted)" : "") + " at t = " + std::to_string(t) +
+                             ", below solid.remesh_quality = " + std::to_string(settings_.remesh_quality) +
+                             ", and solid.remesh = false");
+  remesh(b);
+  set_topology(b);
+  ++b.remeshes;
+  b.velocity_prev.clear();
+}
+
+void ZfmSolid::remesh(Body& b) const {
+  const TriangleMesh& old = b.mesh;
+  // The current boundary, as loops of its nodes (each boundary node has one outgoing edge).
+  const auto& edges = b.edges;
+  std::map<int, int> next;
+  for (const auto& e : edges) next[e[0]] = e[1];
+  std::vector<Loop> loops;
+  std::map<int, bool> used;
+  for (const auto& e : edges) {
+    if (used[e[0]]) continue;
+    Loop loop;
+    for (int n = e[0]; !used[n]; n = next.at(n)) {
+      used[n] = true;
+      loop.push_back(old.x[n]);
+    }
+    if (loop.size() >= 3) loops.push_back(std::move(loop));
+  }
+  // Point location in the old mesh through a bucket grid of its triangles.
+  Point2 lo = old.x.front(), hi = old.x.front();
+  for (const Point2& p : old.x) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const int nb = std::max(1, static_cast<int>(std::sqrt(static_cast<double>(old.elements())) / 2));
+  const Point2 cell = (hi - lo) / nb + Point2(1e-12, 1e-12);
+  std::vector<std::vector<int>> bucket(static_cast<size_t>(nb) * nb);
+  auto bucket_of = [&](const Point2& p, int& bi, int& bj) {
+    bi = std::clamp(static_cast<int>((p.x() - lo.x()) / cell.x()), 0, nb - 1);
+    bj = std::clamp(static_cast<int>((p.y() - lo.y()) / cell.y()), 0, nb - 1);
+  };
+  for (size_t e = 0; e < old.elements(); ++e) {
+    int i0, j0, i1, j1;
+    Point2 a = old.x[old.tri[e][0]].cwiseMin(old.x[old.tri[e][1]]).cwiseMin(old.x[old.tri[e][2]]);
+    Point2 c = old.x[old.tri[e][0]].cwiseMax(old.x[old.tri[e][1]]).cwiseMax(old.x[old.tri[e][2]]);
+    bucket_of(a, i0, j0);
+    bucket_of(c, i1, j1);
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i) bucket[static_cast<size_t>(j) * nb + i].push_back(static_cast<int>(e));
+  }
+  // The element whose smallest barycentric coordinate at p is largest (>= 0: p inside).
+  auto locate = [&](const Point2& p, std::array<double, 3>& l) {
+    int bi, bj, best = -1;
+    bucket_of(p, bi, bj);
+    double best_min = -std::numeric_limits<double>::infinity();
+    for (int e : bucket[static_cast<size_t>(bj) * nb + bi]) {
+      auto le = barycentric(old, e, p);
+      double mn = std::min({le[0], le[1], le[2]});
+      if (mn > best_min) {
+        best_min = mn;
+        best = e;
+        l = le;
+      }
+    }
+    return std::make_pair(best, best_min);
+  };
+  auto inside = [&](const Point2& c) {
+    std::array<double, 3> l;
+    return locate(c, l).second >= -1e-9;
+  };
+  TriangleMesh m = mesh_loops(loops, inside, h_, settings_.min_angle);
+  if (m.elements() == 0) throw std::runtime_error("ZFM: re-meshing body '" + b.spec.name + "' gave no triangle");
+  for (size_t n = 0; n < m.nodes(); ++n) {
+    std::array<double, 3> l{};
+    int e = locate(m.x[n], l).first;
+    if (e < 0) throw std::runtime_error("ZFM: re-meshing body '" + b.spec.name + "': a new node lies outside the old mesh");
+    const auto& t = old.tri[e];
+    m.X[n] = l[0] * old.X[t[0]] + l[1] * old.X[t[1]] + l[2] * old.X[t[2]];
+  }
+  mark_sides(m, grid_);
+  b.mesh = std::move(m);
+}
+
+SolidDiagnostics ZfmSolid::diagnostics(bool with_interface) const {
+  SolidDiagnostics d;
+  d.max_velocity_inside = max_velocity_inside_;
+  double v0 = 0, q = std::numeric_limits<double>::infinity(), correction = 0, error = 0;
+  int remeshes = 0;
+  for (const Body& b : bodies_) {
+    d.volume += body_volume(b);
+    v0 += b.volume0;
+    for (const auto& s : b.nodal_stress)
+      d.max_stress = std::max(d.max_stress, std::sqrt(s[0] * s[0] + s[1] * s[1] + 2 * s[2] * s[2] + s[3] * s[3]));
+    for (size_t e = 0; e < b.mesh.elements(); ++e) q = std::min(q, element_quality(b.mesh, e));
+    correction = std::max(correction, b.last_correction);
+    error = std::max(error, b.last_volume_error);
+    remeshes += b.remeshes;
+    if (!with_interface) continue;
+    auto lines = zero_contours(grid_, b.phi_s);
+    d.interface.insert(d.interface.end(), lines.begin(), lines.end());
+  }
+  d.volume_change = v0 > 0 ? (d.volume - v0) / v0 : 0.0;
+  d.extra = {q, correction, error, static_cast<double>(remeshes)};
+  return d;
+}
+
+std::vector<std::string> ZfmSolid::extra_diagnostic_names() const {
+  return {"min_quality", "volume_correction", "volume_error", "remeshes"};
+}
+
+void ZfmSolid::set_displacement(size_t k, const std::function<std::array<double, 2>(double, double)>& d) {
+  Body& b = bodies_.at(k);
+  for (size_t n = 0; n < b.mesh.nodes(); ++n) {
+    auto u = d(b.mesh.X[n].x(), b.mesh.X[n].y());
+    b.mesh.x[n] = b.mesh.X[n] + Point2(u[0], u[1]);
+  }
+  b.velocity_prev.clear();
+  refresh(b);
+}
+
+void ZfmSolid::write(Hdf5Group& snapshot) const {
+  const std::vector<hsize_t> dims{static_cast<hsize_t>(grid_.ny), static_cast<hsize_t>(grid_.nx)};
+  for (const Body& b : bodies_) {
+    const TriangleMesh& m = b.mesh;
+    std::vector<double> x, X, tri, stress;
+    for (size_t n = 0; n < m.nodes(); ++n) {
+      x.insert(x.end(), {m.x[n].x(), m.x[n].y()});
+      X.insert(X.end(), {m.X[n].x(), m.X[n].y()});
+      stress.insert(stress.end(), b.nodal_stress[n].begin(), b.nodal_stress[n].end());
+    }
+    for (const auto& t : m.tri) tri.insert(tri.end(), {double(t[0]), double(t[1]), double(t[2])});
+    const std::string base = "zfm_" + b.spec.name + "_";
+    snapshot.write(base + "nodes", x, {m.nodes(), 2});
+    snapshot.write(base + "reference", X, {m.nodes(), 2});
+    snapshot.write(base + "triangles", tri, {m.elements(), 3});
+    snapshot.write(base + "stress", stress, {m.nodes(), 4});
+    snapshot.write(base + "phi_s", b.phi_s.interior(), dims);
+  }
+}
+
+}  // namespace fsiv

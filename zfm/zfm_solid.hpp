@@ -1,0 +1,119 @@
+#pragma once
+/// \file zfm_solid.hpp
+/// The Lagrangian finite-element baseline of Zhao, Freund & Moser (2008, J. Comput.
+/// Phys. 227; METHOD.md "ZFM baseline") behind the SolidModel seam.
+///
+/// Per body, a CGAL triangle mesh of the resting shape (mesh_generation.hpp; element
+/// size solid.mesh_size fluid spacings, minimum angle solid.mesh_min_angle) carrying the
+/// current node positions x and the reference ones X. A step:
+///   interpolation      node velocity by bilinear interpolation of the cell-centred
+///                      velocity (face averages) of the solid side, extended linearly
+///                      (Aslam 2004) over 3 cells outside: the velocity gradient jumps
+///                      at the interface, and interpolating across the kink would shear
+///                      the outermost element layer by O(1) (the Couette sandwich's
+///                      error at 64 cells fell from 0.31 % to 0.19 % of V). Bilinear is
+///                      exact for linear fields and reads odd wall ghosts, so nodes on
+///                      a no-slip wall stay; a smoothed delta kernel would blur both
+///                      the kink and the wall. Second-order Adams-Bashforth in time,
+///                      x += dt ((1 + r/2) U^n - (r/2) U^{n-1}), r = dt / dt_prev, since
+///                      the seam provides one velocity field per step (the first step
+///                      and the first after a re-mesh: the midpoint rule in u^n).
+///   volume correction  min ||det A - 1||_2 on the node patches (nodal-averaged det A:
+///                      per element, linear triangles lock; volume_correction.hpp) by
+///                      Gauss-Newton, at most 2 iterations a step, each node moving at
+///                      most 0.02 h per iteration;
+///   quality            min element quality; below solid.remesh_quality (or an inverted
+///                      element) the current shape is re-meshed and X transferred by
+///                      linear interpolation, or, with solid.remesh = false, the run
+///                      stops naming the element, the time and the quality;
+///   FE stress          per element A = dx/dX, sigma = mu_s (A A^T - I), hoop
+///                      mu_s ((r/R)^2 - 1) when axisymmetric (eq. 5, 6);
+///   ZZ recovery        continuous nodal stress (patch_recovery.hpp);
+///   transfer           nodal stress to the cell centres by P1 interpolation inside
+///                      the mesh, extended constantly along the normal over the
+///                      smeared band; then the coupling acceleration (1/rho) div(chi
+///                      sigma) of common/solid_coupling.hpp, the same kernel as SLS,
+///                      with chi = 1 - H(phi_s) from the mesh's signed distance.
+/// phi_s is the distance to the mesh's interface edges (boundary edges not on a domain
+/// side), exact within a band of 2 eps + 4 dx and clamped beyond it; its sign comes from
+/// scan-line parity over all boundary edges. Periodic sides are handled by images.
+#include <array>
+#include <functional>
+#include <vector>
+
+#include "level_set.hpp"
+#include "scene.hpp"
+#include "solid_coupling.hpp"
+#include "solid_model.hpp"
+#include "triangle_mesh.hpp"
+#include "volume_correction.hpp"
+
+namespace fsiv {
+
+/// Seconds spent in each ZFM phase since construction (benchmarks, reports).
+struct ZfmTimings {
+  double interpolation = 0, volume_correction = 0, quality = 0, fe_stress = 0, recovery = 0, transfer = 0;
+};
+
+class ZfmSolid final : public SolidModel {
+ public:
+  explicit ZfmSolid(const Scene& scene);
+  std::string name() const override { return "zfm"; }
+  bool present() const override { return true; }
+  double max_stable_dt() const override;
+  void signed_distance(CellField& phi_s) const override;
+  void add_coupling_force(const FluidState& state, VelocityField& accel) const override;
+  void advance(const FluidState& state, double dt) override;
+  SolidDiagnostics diagnostics(bool with_interface) const override;
+  std::vector<std::string> extra_diagnostic_names() const override;
+  void write(Hdf5Group& snapshot) const override;
+
+  size_t bodies() const { return bodies_.size(); }
+  const TriangleMesh& mesh(size_t k) const { return bodies_.at(k).mesh; }
+  /// Body k's stress at the cell centres (what the coupling force uses).
+  const CellStress& stress(size_t k) const { return bodies_.at(k).cell_stress; }
+  /// Moves body k's nodes to X + d(X) (tests, restarts) and refreshes its fields.
+  void set_displacement(size_t k, const std::function<std::array<double, 2>(double, double)>& d);
+  const ZfmTimings& timings() const { return timings_; }
+
+ private:
+  struct Body {
+    SolidBodySpec spec;
+    TriangleMesh mesh;
+    std::vector<std::array<int, 2>> edges;  ///< boundary_edges(mesh), kept until a re-mesh
+    std::vector<std::vector<int>> around;   ///< node_elements(mesh)
+    VolumeCorrector corrector;
+    std::vector<Point2> velocity_prev;  ///< U^{n-1} at the nodes (empty: no history)
+    double dt_prev = 0;
+    double volume0 = 0;
+    CellField phi_s;
+    CellStress cell_stress;
+    std::vector<std::array<double, 4>> nodal_stress;  ///< xx, yy, xy, tt (ZZ recovered)
+    double last_correction = 0, last_volume_error = 0;
+    int remeshes = 0;
+  };
+  void set_topology(Body& b) const;
+  void refresh(Body& b);
+  void update_signed_distance(Body& b);
+  void update_stress(Body& b);
+  void maintain_quality(Body& b, double t);
+  void remesh(Body& b) const;
+  void fill_velocity_ghosts(CellField& uc, CellField& vc) const;
+  Point2 velocity_at(const CellField& uc, const CellField& vc, Point2 p) const;
+  std::array<bool, 2> held(unsigned side_bits) const;
+  double body_volume(const Body& b) const;
+  std::vector<double> image_shifts_x() const;
+  std::vector<double> image_shifts_y() const;
+
+  Grid grid_;
+  BoundaryConditions bc_;
+  LevelSetTools tools_;
+  double eps_, rho_s_, h_;
+  Scene::ZfmSettings settings_;
+  bool split_coupling_;
+  double max_velocity_inside_ = 0.0;
+  std::vector<Body> bodies_;
+  ZfmTimings timings_;
+};
+
+}  // namespace fsiv
