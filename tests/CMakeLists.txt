@@ -30,6 +30,7 @@ fsiv_test(test_surface_tension surface_tension)
 fsiv_test(test_sls sls)
 fsiv_test(test_zfm zfm)
 fsiv_test(test_metrics unit)
+fsiv_test(test_compare compare)
 
 if(FSIV_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

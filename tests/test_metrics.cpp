@@ -20,7 +20,7 @@ Polyline circle(double r, int n, double cx = 0.5, double cy = 0.5) {
 
 }  // namespace
 
-TEST_CASE("Interface distance: circles r and r + d give d; a contour against itself gives 0", "[metrics]") {
+TEST_CASE("Interface distance: circles r and r + d give d, and a contour against itself gives 0", "[metrics]") {
   const double r = 0.3, d = 0.02;
   InterfaceDistance id = interface_distance({circle(r, 400)}, {circle(r + d, 500)}, 1e-3);
   CHECK(id.hausdorff == Approx(d).epsilon(0.01));

@@ -71,7 +71,7 @@ TEST_CASE("ZZ recovery: exact for a linear field, one order above the element va
   CHECK(rec_order > raw_order + 0.5);
 }
 
-TEST_CASE("Volume correction: a dilated mesh returns to det A = 1; an area-preserving one is left alone", "[zfm]") {
+TEST_CASE("Volume correction: a dilated mesh returns to det A = 1, and an area-preserving one is left alone", "[zfm]") {
   TriangleMesh m = disk_mesh(0.03);
   std::vector<std::array<bool, 2>> free(m.nodes(), {false, false});
   for (size_t n = 0; n < m.nodes(); ++n) {  // a non-uniform dilation, up to 3 % in area
@@ -131,9 +131,12 @@ TEST_CASE("ZFM Couette sandwich: order >= 0.9 from 64 to 128 cells (does not hol
   for (int k = 0; k < 2; ++k) CHECK(test::order(e64[k], e128[k]) >= 0.9);
 }
 
-TEST_CASE("ZFM rigid rotation: no stress, no area drift over one turn", "[zfm]") {
+namespace {
+
+/// Max |sigma| / mu_s over one turn of the rigid rotation at each grid, with the area drift.
+std::vector<double> rotation_stress(const std::vector<int>& grids) {
   std::vector<double> worst;
-  for (int n : {64, 128}) {
+  for (int n : grids) {
     Scene sc = test::scene("disk_rigid_rotation",
                            {"grid.nx=" + std::to_string(n), "grid.ny=" + std::to_string(n), "solid.backend=zfm"});
     Simulation sim(sc, make_solid(sc));
@@ -147,6 +150,19 @@ TEST_CASE("ZFM rigid rotation: no stress, no area drift over one turn", "[zfm]")
     worst.push_back(w);
     CHECK(std::fabs(drift) <= 1e-3);
   }
+  return worst;
+}
+
+}  // namespace
+
+TEST_CASE("ZFM rigid rotation: no stress, no area drift over one turn (32 and 64 cells)", "[zfm]") {
+  auto worst = rotation_stress({32, 64});
+  CHECK(worst[1] <= 1e-2);
+  CHECK(worst[1] < worst[0]);
+}
+
+TEST_CASE("ZFM rigid rotation: the issue's bound at 128 cells", "[zfm][long]") {
+  auto worst = rotation_stress({64, 128});
   CHECK(worst[1] <= 1e-2);
   CHECK(worst[1] < worst[0]);
 }

@@ -1,0 +1,98 @@
+// fsiv run with both back-ends, then compare/: SLS and ZFM on the Couette sandwich agree;
+// ZFM's re-meshing keeps a sheared disk's stress, and without it the run stops with
+// exit code 3 naming the element.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "cli.hpp"
+#include "run_comparison.hpp"
+#include "solid_factory.hpp"
+#include "test_support.hpp"
+
+using namespace fsiv;
+
+TEST_CASE("SLS and ZFM on the Couette sandwich: interfaces within 1 dx, velocities within 1 % of V", "[compare]") {
+  std::string dir = test::scratch_dir("compare_couette");
+  for (const char* backend : {"sls", "zfm"})
+    REQUIRE(cli_main({"run", test::scene_path("couette_elastic_layer"), "--solid", backend, "--out",
+                      dir + "/" + backend + ".h5", "--quiet", "--set", "grid.ny=32", "--set", "grid.nx=4"}) == exit_ok);
+  RunComparison c = compare_runs(dir + "/sls.h5", dir + "/zfm.h5", {4.0, 4.8}, "x=0.0625");
+  REQUIRE(c.times.size() == 2);
+  for (const ComparedTime& t : c.times) {
+    REQUIRE(t.interface);
+    std::printf("t = %.3f: Hausdorff %.3f dx, |du| Linf %.3e, u on x = 0.0625 L2 %.3e\n", t.t,
+                t.interface->hausdorff / c.dx, t.velocity_domain.linf, t.velocity_line->l2);
+    CHECK(t.interface->hausdorff < c.dx);
+    CHECK(t.velocity_domain.linf < 0.01);
+  }
+  CHECK(c.a.backend == "sls");
+  CHECK(c.b.backend == "zfm");
+  CHECK_THROWS_AS(compare_runs(dir + "/sls.h5", dir + "/missing.h5", {}), std::exception);
+}
+
+namespace {
+
+/// A disk carried by the simple shear u = y - 0.5 (prescribed), gamma = t.
+std::string sheared_disk_scene(const std::string& dir) {
+  std::string path = dir + "/sheared_disk.toml";
+  std::ofstream(path) << R"(
+[domain]
+x = [0.0, 1.0]
+y = [0.0, 1.0]
+[grid]
+nx = 64
+ny = 64
+[[fluids]]
+density = 1.0
+viscosity = 1.0
+[prescribed]
+u = "y - 0.5"
+v = "0"
+[boundary]
+left = { type = "periodic" }
+right = { type = "periodic" }
+bottom = { type = "free_slip" }
+top = { type = "free_slip" }
+[solid]
+backend = "zfm"
+remesh_quality = 0.45
+[[solid.bodies]]
+region = { type = "disk", center = [0.5, 0.5], radius = 0.2 }
+shear_modulus = 1.0
+[time]
+end = 1.0
+cfl = 0.5
+)";
+  return path;
+}
+
+}  // namespace
+
+TEST_CASE("ZFM re-meshes a sheared disk and keeps its stress, and with re-meshing off it stops with exit 3", "[zfm]") {
+  std::string dir = test::scratch_dir("remesh");
+  Scene sc = load_scene(sheared_disk_scene(dir));
+  Simulation sim(sc, make_solid(sc));
+  while (sim.time() < sc.t_end - 1e-12) sim.step(std::min(sim.next_dt(), sc.t_end - sim.time()));
+  SolidDiagnostics d = sim.solid().diagnostics(false);
+  // Simple shear gamma = 1: sigma_xx = mu gamma^2, sigma_xy = mu gamma, sigma_yy = 0.
+  const double exact = std::sqrt(1.0 + 2.0);
+  std::printf("sheared disk, gamma = 1: %g re-meshes, min quality %.3f, max |sigma| / mu_s = %.4f (exact %.4f), "
+              "area drift %.3e\n", d.extra.at(3), d.extra.at(0), d.max_stress, exact, d.volume_change);
+  CHECK(d.extra.at(3) >= 1);
+  CHECK(d.max_stress == Approx(exact).epsilon(0.05));
+  CHECK(std::fabs(d.volume_change) < 1e-3);
+
+  std::ostringstream err;
+  auto* old = std::cerr.rdbuf(err.rdbuf());
+  int rc = cli_main({"run", sheared_disk_scene(dir), "--out", dir + "/run.h5", "--quiet", "--set", "solid.remesh=false"});
+  std::cerr.rdbuf(old);
+  CHECK(rc == exit_blew_up);
+  CHECK(err.str().find("quality") != std::string::npos);
+  CHECK(err.str().find("solid.remesh = false") != std::string::npos);
+  CHECK(std::filesystem::exists(dir + "/run.h5"));
+}
