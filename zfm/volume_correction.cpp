@@ -85,7 +85,7 @@ double volume_error(const TriangleMesh& m, bool axisymmetric, VolumeMeasure meas
 
 struct VolumeCorrector::Factor {
   Eigen::CholmodSimplicialLLT<Sparse> llt;
-  bool analysed = false, factored = false;
+  bool analysed = false;
   size_t elements = 0;
   int dofs = 0;
 };
@@ -126,18 +126,15 @@ VolumeCorrectionReport VolumeCorrector::correct(TriangleMesh& m, const std::vect
     residuals(m, axisymmetric, measure_, &dof, r, &entries);
     Sparse G(static_cast<int>(r.size()), ndof);
     G.setFromTriplets(entries.begin(), entries.end());
-    {
-      Sparse N = Sparse(G.transpose()) * G;
-      Eigen::VectorXd diag = N.diagonal();
-      for (int d = 0; d < ndof; ++d) N.coeffRef(d, d) += 1e-6 * diag(d) + 1e-300;
-      if (!factor_->analysed) {
-        llt.analyzePattern(N);
-        factor_->analysed = true;
-      }
-      llt.factorize(N);
-      if (llt.info() != Eigen::Success) throw std::runtime_error("ZFM volume correction: CHOLMOD could not factor G^T G");
-      factor_->factored = true;
+    Sparse N = Sparse(G.transpose()) * G;
+    Eigen::VectorXd diag = N.diagonal();
+    for (int d = 0; d < ndof; ++d) N.coeffRef(d, d) += 1e-6 * diag(d) + 1e-300;
+    if (!factor_->analysed) {
+      llt.analyzePattern(N);
+      factor_->analysed = true;
     }
+    llt.factorize(N);
+    if (llt.info() != Eigen::Success) throw std::runtime_error("ZFM volume correction: CHOLMOD could not factor G^T G");
     Eigen::VectorXd dx = llt.solve(-(G.transpose() * r));
     // Trust region: no node moves more than max_step in one iteration. Directions that
     // G barely sees (where it is close to rank deficient) would otherwise take large
