@@ -1,10 +1,11 @@
 # compare: the metrics library (on plain data and run files) and the fsiv command line.
-add_library(fsiv_metrics metrics.cpp run_comparison.cpp)
+add_library(fsiv_metrics gate_file.cpp ladder.cpp metrics.cpp run_comparison.cpp)
 target_include_directories(fsiv_metrics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fsiv_metrics PUBLIC fsiv_common PRIVATE fmt::fmt)
+target_link_libraries(fsiv_metrics PUBLIC fsiv_common PRIVATE fmt::fmt tomlplusplus::tomlplusplus)
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)  # report.py: matplotlib, h5py
-add_library(fsiv_cli cli.cpp cli_compare.cpp cli_run.cpp cli_sample.cpp process_pool.cpp solid_factory.cpp)
+add_library(fsiv_cli cli.cpp cli_compare.cpp cli_converge.cpp cli_gate.cpp cli_run.cpp cli_sample.cpp process_pool.cpp
+  solid_factory.cpp study_runs.cpp)
 target_compile_definitions(fsiv_cli PRIVATE FSIV_PYTHON="${Python3_EXECUTABLE}"
                                             FSIV_REPORT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/report.py")
 target_include_directories(fsiv_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

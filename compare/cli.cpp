@@ -20,6 +20,8 @@ int cli_main(int argc, const char* const* argv) {
   add(add_sample_command);
   add(add_compare_command);
   add(add_pair_command);
+  add(add_converge_command);
+  add(add_gate_command);
   add(add_report_command);
   app.footer("Exit codes: 0 success, 1 a check failed, 2 bad input, 3 the simulation blew up.");
   try {

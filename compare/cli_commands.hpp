@@ -3,6 +3,7 @@
 /// Subcommands of `fsiv`: each registers its options on the app and returns a runner.
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <string>
 
 namespace fsiv {
 
@@ -13,5 +14,10 @@ CommandRunner add_sample_command(CLI::App& app);
 CommandRunner add_compare_command(CLI::App& app);
 CommandRunner add_pair_command(CLI::App& app);
 CommandRunner add_report_command(CLI::App& app);
+CommandRunner add_converge_command(CLI::App& app);
+CommandRunner add_gate_command(CLI::App& app);
+
+/// Writes DIR/report.html (compare/report.py) from DIR/compare.json and DIR/converge.json.
+int make_report(const std::string& dir, bool quiet);
 
 }  // namespace fsiv

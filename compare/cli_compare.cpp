@@ -10,8 +10,8 @@
 
 #include "cli.hpp"
 #include "cli_commands.hpp"
-#include "process_pool.hpp"
 #include "run_comparison.hpp"
+#include "study_runs.hpp"
 #include "scene.hpp"
 
 namespace fsiv {
@@ -91,7 +91,8 @@ int compare(const CompareArgs& a) {
   return exit_ok;
 }
 
-/// Writes DIR/report.html from DIR/compare.json (and DIR/converge.json if present).
+}  // namespace
+
 int make_report(const std::string& dir, bool quiet) {
   const char* env = std::getenv("FSIV_PYTHON");
   std::string python = env && *env ? env : FSIV_PYTHON;
@@ -103,6 +104,8 @@ int make_report(const std::string& dir, bool quiet) {
   }
   return exit_ok;
 }
+
+namespace {
 
 struct PairArgs {
   std::string scene, out, line;
@@ -126,20 +129,12 @@ int pair(const PairArgs& a) {
     std::cerr << "error: cannot create " << dir << ": " << ec.message() << "\n";
     return exit_bad_input;
   }
-  std::vector<Job> jobs;
-  const std::string exe = self_executable();
-  for (const char* backend : {"sls", "zfm"}) {
-    Job j;
-    j.argv = {exe, "run", a.scene, "--solid", backend, "--out", dir + "/" + backend + ".h5", "--json"};
-    for (const auto& s : a.sets) j.argv.insert(j.argv.end(), {"--set", s});
-    j.stdout_path = dir + "/" + backend + ".run.json";
-    j.stderr_path = dir + "/" + backend + ".log";
-    jobs.push_back(j);
-  }
+  std::vector<RunRequest> requests;
+  for (const char* backend : {"sls", "zfm"}) requests.push_back({a.scene, backend, dir + "/" + backend + ".h5", a.sets});
   if (!a.quiet && !a.json) std::cout << fmt::format("running {} with sls and zfm ({} at a time) into {}/\n", a.scene, a.jobs, dir);
-  std::vector<JobResult> res;
+  std::vector<RunOutcome> res;
   try {
-    res = run_jobs(jobs, a.jobs);
+    res = run_requests(requests, a.jobs);
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return exit_bad_input;
@@ -147,8 +142,7 @@ int pair(const PairArgs& a) {
   bool blew_up = false;
   for (size_t k = 0; k < res.size(); ++k) {
     if (res[k].exit_code == exit_ok || res[k].exit_code == exit_check_failed) continue;
-    std::ifstream log(jobs[k].stderr_path);
-    std::cerr << "the " << (k == 0 ? "sls" : "zfm") << " run exited with " << res[k].exit_code << ":\n" << log.rdbuf();
+    std::cerr << "the " << requests[k].backend << " run exited with " << res[k].exit_code << ":\n" << res[k].log;
     if (res[k].exit_code != exit_blew_up) return exit_bad_input;
     blew_up = true;
   }
@@ -157,8 +151,7 @@ int pair(const PairArgs& a) {
     nlohmann::json j = comparison_json(c);
     j["scene"] = a.scene;
     j["sets"] = a.sets;
-    j["process_wall_s"] = {{"sls", res[0].wall_s}, {"zfm", res[1].wall_s}};
-    std::ofstream(dir + "/compare.json") << j.dump(2) << "\n";
+      std::ofstream(dir + "/compare.json") << j.dump(2) << "\n";
     if (a.json)
       std::cout << j.dump(2) << "\n";
     else if (!a.quiet)

@@ -50,7 +50,8 @@ def series_plot(runs, out):
         if key == "solid_max_velocity_inside":
             ax.set_yscale("log")
         ax.grid(alpha=0.3)
-        ax.legend()
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend()
     fig.tight_layout()
     fig.savefig(out, dpi=110)
     plt.close(fig)
@@ -97,7 +98,8 @@ def converge_plots(conv, out_h, out_cost):
     ax2.set_title("error against run time", fontsize=9)
     for a in (ax, ax2):
         a.grid(alpha=0.3, which="both")
-        a.legend()
+        if a.get_legend_handles_labels()[0]:
+            a.legend()
     fig.tight_layout()
     fig.savefig(out_h, dpi=110)
     fig2.tight_layout()

@@ -1,12 +1,15 @@
 // fsiv run with both back-ends, then compare/: SLS and ZFM on the Couette sandwich agree;
+// fsiv converge reports their orders; fsiv gate exits 1 on a failing gate and names it;
 // ZFM's re-meshing keeps a sheared disk's stress, and without it the run stops with
 // exit code 3 naming the element.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "cli.hpp"
@@ -95,4 +98,73 @@ TEST_CASE("ZFM re-meshes a sheared disk and keeps its stress, and with re-meshin
   CHECK(err.str().find("quality") != std::string::npos);
   CHECK(err.str().find("solid.remesh = false") != std::string::npos);
   CHECK(std::filesystem::exists(dir + "/run.h5"));
+}
+
+namespace {
+
+/// Runs the built fsiv for the commands that start child processes.
+void use_built_fsiv() { setenv("FSIV_EXECUTABLE", FSIV_CLI, 1); }
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+TEST_CASE("fsiv converge on the Couette sandwich: order >= 0.9 for both back-ends", "[compare]") {
+  use_built_fsiv();
+  std::string dir = test::scratch_dir("converge_couette");
+  std::ostringstream out;
+  auto* old = std::cout.rdbuf(out.rdbuf());
+  int rc = cli_main({"converge", test::scene_path("couette_elastic_layer"), "--ladder", "24,48,96", "--line", "x=0.0625",
+                     "--out", dir, "--no-report", "--json"});
+  std::cout.rdbuf(old);
+  REQUIRE(rc == exit_ok);
+  auto j = nlohmann::json::parse(out.str());
+  for (const char* backend : {"sls", "zfm"}) {
+    double order = j["ladders"][backend]["orders"]["least_squares"];
+    std::printf("fsiv converge, Couette 24/48/96, %s: L2 order %.3f against the 96-cell run\n", backend, order);
+    CHECK(order >= 0.9);
+    CHECK(order <= 3.0);
+  }
+  CHECK(cli_main({"converge", test::scene_path("couette_elastic_layer"), "--ladder", "24,12,96", "--line", "x=0.0625",
+                  "--out", dir}) == exit_bad_input);
+}
+
+TEST_CASE("fsiv gate: one passing and one failing gate exit 1 and the JUnit XML names the failing one", "[compare]") {
+  use_built_fsiv();
+  std::string dir = test::scratch_dir("gate");
+  std::string gates = dir + "/gates.toml";
+  std::ofstream(gates) << "[[gate]]\nname = \"couette completes\"\nscene = \"" << test::scene_path("couette_elastic_layer")
+                       << "\"\nbackend = \"sls\"\nset = [\"grid.ny=16\", \"grid.nx=4\", \"time.end=0.5\"]\n"
+                       << "metric = \"completed\"\nmin = 1\n\n"
+                       << "[[gate]]\nname = \"interfaces identical\"\nscene = \"" << test::scene_path("couette_elastic_layer")
+                       << "\"\nbackend = \"pair\"\nset = [\"grid.ny=16\", \"grid.nx=4\", \"time.end=0.5\", \"output.interval=0.25\"]\n"
+                       << "metric = \"interface_hausdorff_dx\"\nmax = 1e-9\n";
+  std::ostringstream out;
+  auto* old = std::cout.rdbuf(out.rdbuf());
+  int rc = cli_main({"gate", gates, "--out", dir + "/runs", "--junit", dir + "/gates.xml"});
+  std::cout.rdbuf(old);
+  std::printf("%s", out.str().c_str());
+  CHECK(rc == exit_check_failed);
+  std::string xml = read_text(dir + "/gates.xml");
+  CHECK(xml.find("failures=\"1\"") != std::string::npos);
+  auto failing = xml.find("name=\"interfaces identical\"");
+  REQUIRE(failing != std::string::npos);
+  CHECK(xml.find("<failure", failing) != std::string::npos);
+  CHECK(xml.find("<failure") > xml.find("name=\"couette completes\""));
+
+  std::string bad = dir + "/bad.toml";
+  std::ofstream(bad) << "[[gate]]\nname = \"x\"\nscene = \"" << test::scene_path("couette_elastic_layer")
+                     << "\"\nbackend = \"sls\"\nmetric = \"completed\"\nmin = 1\ntolerance = 3\n";
+  std::ostringstream err;
+  auto* old_err = std::cerr.rdbuf(err.rdbuf());
+  rc = cli_main({"gate", bad});
+  std::cerr.rdbuf(old_err);
+  CHECK(rc == exit_bad_input);
+  CHECK(err.str().find("bad.toml:7") != std::string::npos);
+  CHECK(err.str().find("gate.tolerance") != std::string::npos);
 }

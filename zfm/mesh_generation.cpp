@@ -64,6 +64,14 @@ std::vector<Loop> shape_boundary(const Shape& region, const Grid& grid, double h
       if (std::abs(q.x() - x1) < 0.25 * fx) q.x() = x1;
       if (std::abs(q.y() - y0) < 0.25 * fy) q.y() = y0;
       if (std::abs(q.y() - y1) < 0.25 * fy) q.y() = y1;
+      // Marching squares cuts a domain corner: within 1.5 samples of two sides is the corner.
+      bool near_x = std::min(std::abs(q.x() - x0), std::abs(q.x() - x1)) < 1.5 * fx;
+      bool near_y = std::min(std::abs(q.y() - y0), std::abs(q.y() - y1)) < 1.5 * fy;
+      if (near_x && near_y && region.distance(std::abs(q.x() - x0) < std::abs(q.x() - x1) ? x0 : x1,
+                                              std::abs(q.y() - y0) < std::abs(q.y() - y1) ? y0 : y1) < 0) {
+        q.x() = std::abs(q.x() - x0) < std::abs(q.x() - x1) ? x0 : x1;
+        q.y() = std::abs(q.y() - y0) < std::abs(q.y() - y1) ? y0 : y1;
+      }
       if (p.empty() || (q - p.back()).norm() > 1e-9 * h) p.push_back(q);
     }
     while (p.size() > 1 && (p.front() - p.back()).norm() <= 1e-9 * h) p.pop_back();

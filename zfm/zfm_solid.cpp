@@ -42,7 +42,7 @@ ZfmSolid::ZfmSolid(const Scene& scene)
   if (split_coupling_ && grid_.axisymmetric())
     throw SceneError(scene.file, 0, "solid.coupling", "the split form is planar only; use \"conservative\"");
   for (const SolidBodySpec& spec : scene.solid_bodies) {
-    Body b{spec, {}, {}, {}, VolumeCorrector(0.02 * h_, VolumeMeasure::nodal), {}, 0, 0, CellField(grid_), CellStress(grid_), {}, 0, 0, 0};
+    Body b{spec, {}, {}, {}, VolumeCorrector(0.02 * h_, VolumeMeasure::nodal), {}, 0, 0, CellField(grid_), CellStress(grid_), {}, {}, 0, 0, 0};
     try {
       b.mesh = mesh_region(*spec.region, grid_, h_, settings_.min_angle);
     } catch (const std::runtime_error& e) {
@@ -75,16 +75,27 @@ std::array<bool, 2> ZfmSolid::held(unsigned bits) const {
   return fixed;
 }
 
-std::vector<double> ZfmSolid::image_shifts_x() const {
-  if (!bc_.periodic_x()) return {0.0};
-  double L = grid_.x1() - grid_.x0;
-  return {-L, 0.0, L};
-}
-
-std::vector<double> ZfmSolid::image_shifts_y() const {
-  if (!bc_.periodic_y()) return {0.0};
-  double L = grid_.y1() - grid_.y0;
-  return {-L, 0.0, L};
+std::vector<Point2> ZfmSolid::image_shifts(const TriangleMesh& m) const {
+  // Every periodic copy of the mesh that overlaps the domain: a body sheared across a
+  // periodic side can travel more than one period (the Couette sandwich's top does).
+  Point2 lo = m.x.front(), hi = m.x.front();
+  for (const Point2& p : m.x) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  auto range = [](bool periodic, double a, double b, double lo_m, double hi_m) {
+    std::vector<double> out{0.0};
+    if (!periodic) return out;
+    const double L = b - a;
+    out.clear();
+    for (long k = static_cast<long>(std::floor((a - hi_m) / L)); k <= static_cast<long>(std::ceil((b - lo_m) / L)); ++k)
+      out.push_back(k * L);
+    return out;
+  };
+  std::vector<Point2> shifts;
+  for (double ox : range(bc_.periodic_x(), grid_.x0, grid_.x1(), lo.x(), hi.x()))
+    for (double oy : range(bc_.periodic_y(), grid_.y0, grid_.y1(), lo.y(), hi.y())) shifts.emplace_back(ox, oy);
+  return shifts;
 }
 
 void ZfmSolid::fill_velocity_ghosts(CellField& uc, CellField& vc) const {
@@ -153,39 +164,42 @@ void ZfmSolid::update_signed_distance(Body& b) {
   CellField& phi = b.phi_s;
   phi.fill(band);
   const auto& edges = b.edges;
-  const auto sx = image_shifts_x(), sy = image_shifts_y();
+  const std::vector<Point2> shifts = image_shifts(m);
   for (const auto& e : edges) {
     if (m.side[e[0]] & m.side[e[1]]) continue;  // on a domain side: not a solid-fluid interface
-    for (double ox : sx)
-      for (double oy : sy) {
-        Point2 a = m.x[e[0]] + Point2(ox, oy), c = m.x[e[1]] + Point2(ox, oy);
-        int i0 = std::max(0, static_cast<int>(std::floor((std::min(a.x(), c.x()) - band - g.x0) / g.dx)));
-        int i1 = std::min(g.nx - 1, static_cast<int>(std::ceil((std::max(a.x(), c.x()) + band - g.x0) / g.dx)));
-        int j0 = std::max(0, static_cast<int>(std::floor((std::min(a.y(), c.y()) - band - g.y0) / g.dy)));
-        int j1 = std::min(g.ny - 1, static_cast<int>(std::ceil((std::max(a.y(), c.y()) + band - g.y0) / g.dy)));
-        for (int j = j0; j <= j1; ++j)
-          for (int i = i0; i <= i1; ++i)
-            phi(i, j) = std::min(phi(i, j), segment_distance(Point2(g.x_cell(i), g.y_cell(j)), a, c));
-      }
+    for (const Point2& shift : shifts) {
+      Point2 a = m.x[e[0]] + shift, c = m.x[e[1]] + shift;
+      int i0 = std::max(0, static_cast<int>(std::floor((std::min(a.x(), c.x()) - band - g.x0) / g.dx)));
+      int i1 = std::min(g.nx - 1, static_cast<int>(std::ceil((std::max(a.x(), c.x()) + band - g.x0) / g.dx)));
+      int j0 = std::max(0, static_cast<int>(std::floor((std::min(a.y(), c.y()) - band - g.y0) / g.dy)));
+      int j1 = std::min(g.ny - 1, static_cast<int>(std::ceil((std::max(a.y(), c.y()) + band - g.y0) / g.dy)));
+      for (int j = j0; j <= j1; ++j)
+        for (int i = i0; i <= i1; ++i)
+          phi(i, j) = std::min(phi(i, j), segment_distance(Point2(g.x_cell(i), g.y_cell(j)), a, c));
+    }
   }
-  // Inside where a horizontal ray crosses the boundary an odd number of times.
-  std::vector<double> cross;
-  for (int j = 0; j < g.ny; ++j) {
-    const double y = g.y_cell(j);
-    for (double ox : sx)
-      for (double oy : sy) {
-        cross.clear();
-        for (const auto& e : edges) {
-          Point2 a = m.x[e[0]] + Point2(ox, oy), c = m.x[e[1]] + Point2(ox, oy);
-          if ((a.y() <= y) != (c.y() <= y)) cross.push_back(a.x() + (y - a.y()) * (c.x() - a.x()) / (c.y() - a.y()));
+  // Inside where a cell centre lies in a triangle (of any periodic image): the same
+  // cells the stress transfer fills. (A crossing-parity test failed where the two seams
+  // of a body across a periodic side were split at different points: a sliver between
+  // the images read as outside.)
+  b.covering.assign(static_cast<size_t>(g.nx) * g.ny, {-1, {0, 0, 0}});
+  for (size_t e = 0; e < m.elements(); ++e) {
+    const auto& t = m.tri[e];
+    for (const Point2& shift : shifts) {
+      Point2 lo = m.x[t[0]].cwiseMin(m.x[t[1]]).cwiseMin(m.x[t[2]]) + shift;
+      Point2 hi = m.x[t[0]].cwiseMax(m.x[t[1]]).cwiseMax(m.x[t[2]]) + shift;
+      int i0 = std::max(0, static_cast<int>(std::ceil((lo.x() - g.x0) / g.dx - 0.5)));
+      int i1 = std::min(g.nx - 1, static_cast<int>(std::floor((hi.x() - g.x0) / g.dx - 0.5)));
+      int j0 = std::max(0, static_cast<int>(std::ceil((lo.y() - g.y0) / g.dy - 0.5)));
+      int j1 = std::min(g.ny - 1, static_cast<int>(std::floor((hi.y() - g.y0) / g.dy - 0.5)));
+      for (int j = j0; j <= j1; ++j)
+        for (int i = i0; i <= i1; ++i) {
+          auto l = barycentric(m, e, Point2(g.x_cell(i), g.y_cell(j)) - shift);
+          if (std::min({l[0], l[1], l[2]}) < -1e-9) continue;
+          b.covering[static_cast<size_t>(j) * g.nx + i] = {static_cast<int>(e), l};
+          phi(i, j) = -std::abs(phi(i, j));
         }
-        std::sort(cross.begin(), cross.end());
-        for (size_t k = 0; k + 1 < cross.size(); k += 2) {
-          int i0 = std::max(0, static_cast<int>(std::ceil((cross[k] - g.x0) / g.dx - 0.5)));
-          int i1 = std::min(g.nx - 1, static_cast<int>(std::floor((cross[k + 1] - g.x0) / g.dx - 0.5)));
-          for (int i = i0; i <= i1; ++i) phi(i, j) = -std::abs(phi(i, j));
-        }
-      }
+    }
   }
 }
 
@@ -220,30 +234,14 @@ void ZfmSolid::update_stress(Body& b) {
   CellStress& s = b.cell_stress;
   for (CellField* f : {&s.xx, &s.yy, &s.xy, &s.tt}) f->fill(0.0);
   std::array<CellField*, 4> comp{&s.xx, &s.yy, &s.xy, &s.tt};
-  const auto sx = image_shifts_x(), sy = image_shifts_y();
-  for (size_t e = 0; e < m.elements(); ++e) {
-    const auto& t = m.tri[e];
-    for (double ox : sx)
-      for (double oy : sy) {
-        Point2 shift(ox, oy);
-        double xlo = std::min({m.x[t[0]].x(), m.x[t[1]].x(), m.x[t[2]].x()}) + ox;
-        double xhi = std::max({m.x[t[0]].x(), m.x[t[1]].x(), m.x[t[2]].x()}) + ox;
-        double ylo = std::min({m.x[t[0]].y(), m.x[t[1]].y(), m.x[t[2]].y()}) + oy;
-        double yhi = std::max({m.x[t[0]].y(), m.x[t[1]].y(), m.x[t[2]].y()}) + oy;
-        int i0 = std::max(0, static_cast<int>(std::ceil((xlo - g.x0) / g.dx - 0.5)));
-        int i1 = std::min(g.nx - 1, static_cast<int>(std::floor((xhi - g.x0) / g.dx - 0.5)));
-        int j0 = std::max(0, static_cast<int>(std::ceil((ylo - g.y0) / g.dy - 0.5)));
-        int j1 = std::min(g.ny - 1, static_cast<int>(std::floor((yhi - g.y0) / g.dy - 0.5)));
-        for (int j = j0; j <= j1; ++j)
-          for (int i = i0; i <= i1; ++i) {
-            auto l = barycentric(m, e, Point2(g.x_cell(i), g.y_cell(j)) - shift);
-            if (std::min({l[0], l[1], l[2]}) < -1e-12) continue;
-            for (int c = 0; c < 4; ++c)
-              (*comp[c])(i, j) =
-                  l[0] * b.nodal_stress[t[0]][c] + l[1] * b.nodal_stress[t[1]][c] + l[2] * b.nodal_stress[t[2]][c];
-          }
-      }
-  }
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) {
+      const auto& [e, l] = b.covering[static_cast<size_t>(j) * g.nx + i];
+      if (e < 0) continue;
+      const auto& t = m.tri[static_cast<size_t>(e)];
+      for (int c = 0; c < 4; ++c)
+        (*comp[c])(i, j) = l[0] * b.nodal_stress[t[0]][c] + l[1] * b.nodal_stress[t[1]][c] + l[2] * b.nodal_stress[t[2]][c];
+    }
   const double band = eps_ + 2 * std::max(g.dx, g.dy);
   const int sweeps = static_cast<int>(std::ceil(2 * band / g.min_spacing())) + 2;
   for (CellField* f : comp) tools_.extend(b.phi_s, *f, band, sweeps);

@@ -35,8 +35,8 @@
 ///                      sigma) of common/solid_coupling.hpp, the same kernel as SLS,
 ///                      with chi = 1 - H(phi_s) from the mesh's signed distance.
 /// phi_s is the distance to the mesh's interface edges (boundary edges not on a domain
-/// side), exact within a band of 2 eps + 4 dx and clamped beyond it; its sign comes from
-/// scan-line parity over all boundary edges. Periodic sides are handled by images.
+/// side), exact within a band of 2 eps + 4 dx and clamped beyond it; it is negative at
+/// the cell centres that lie in a triangle. Periodic sides are handled by images.
 #include <array>
 #include <functional>
 #include <vector>
@@ -89,6 +89,9 @@ class ZfmSolid final : public SolidModel {
     CellField phi_s;
     CellStress cell_stress;
     std::vector<std::array<double, 4>> nodal_stress;  ///< xx, yy, xy, tt (ZZ recovered)
+    /// Per cell (row by row), the element holding its centre and the barycentric
+    /// coordinates there; element -1 outside the mesh.
+    std::vector<std::pair<int, std::array<double, 3>>> covering;
     double last_correction = 0, last_volume_error = 0;
     int remeshes = 0;
   };
@@ -102,8 +105,7 @@ class ZfmSolid final : public SolidModel {
   Point2 velocity_at(const CellField& uc, const CellField& vc, Point2 p) const;
   std::array<bool, 2> held(unsigned side_bits) const;
   double body_volume(const Body& b) const;
-  std::vector<double> image_shifts_x() const;
-  std::vector<double> image_shifts_y() const;
+  std::vector<Point2> image_shifts(const TriangleMesh& m) const;
 
   Grid grid_;
   BoundaryConditions bc_;

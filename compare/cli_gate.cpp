@@ -1,0 +1,200 @@
+// fsiv gate: accuracy gates from a TOML file (gate_file.hpp); exit 1 if any fails, JUnit
+// XML for CI systems.
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "cli.hpp"
+#include "cli_commands.hpp"
+#include "gate_file.hpp"
+#include "run_comparison.hpp"
+#include "run_file.hpp"
+#include "study_runs.hpp"
+
+namespace fsiv {
+
+namespace {
+
+struct GateArgs {
+  std::string file, junit, out;
+  int jobs = 2;
+  bool json = false;
+};
+
+struct GateResult {
+  std::optional<double> value;  ///< none: the gate could not be evaluated
+  std::string message;          ///< why it failed, or what was measured
+  bool passed = false;
+  double seconds = 0;
+};
+
+std::string slug(const std::string& name) {
+  std::string s;
+  for (char c : name) s += std::isalnum(static_cast<unsigned char>(c)) ? static_cast<char>(std::tolower(c)) : '_';
+  return s;
+}
+
+double run_metric(const std::string& metric, const RunOutcome& o, const std::string& path) {
+  RunFacts f = read_run_facts(path);
+  if (metric == "completed") return f.status == "completed" && o.exit_code != exit_blew_up ? 1.0 : 0.0;
+  if (metric == "volume_change") return std::fabs(f.volume_change_final);
+  if (metric == "max_volume_change") return f.volume_change_max;
+  if (metric == "max_velocity_inside") return f.max_velocity_inside_final;
+  if (metric == "wall_s") return f.wall_s;
+  RunFile r(path);  // max_stress
+  double m = 0;
+  if (r.has_series("solid_max_stress"))
+    for (double v : r.series("solid_max_stress")) m = std::max(m, v);
+  return m;
+}
+
+GateResult evaluate(const Gate& g, const std::string& dir, int jobs) {
+  GateResult res;
+  std::filesystem::create_directories(dir);
+  if (!g.ladder.empty()) {
+    auto studies = run_ladders(g.scene, g.sets, {g.backend}, g.ladder, g.line, g.norm, g.time, dir, jobs);
+    const LadderStudy& s = studies.front();
+    if (!s.failure.empty()) {
+      res.message = s.failure;
+      return res;
+    }
+    res.value = g.metric == "order" ? s.orders.least_squares : s.orders.error.back();
+    std::string pairwise;
+    for (double p : s.orders.pairwise) pairwise += fmt::format("{}{:.3f}", pairwise.empty() ? "" : ", ", p);
+    res.message = fmt::format("{} errors {:.3e} .. {:.3e}, pairwise orders {}", g.norm, s.orders.error.front(),
+                              s.orders.error.back(), pairwise);
+    return res;
+  }
+  if (g.backend == "pair") {
+    std::vector<RunRequest> req{{g.scene, "sls", dir + "/sls.h5", g.sets}, {g.scene, "zfm", dir + "/zfm.h5", g.sets}};
+    auto out = run_requests(req, jobs);
+    for (size_t k = 0; k < out.size(); ++k)
+      if (out[k].exit_code != exit_ok && out[k].exit_code != exit_check_failed) {
+        res.message = "the " + req[k].backend + " run exited with " + std::to_string(out[k].exit_code) + ": " + out[k].log;
+        return res;
+      }
+    RunComparison c = compare_runs(req[0].out, req[1].out, {});
+    double v = 0;
+    for (const ComparedTime& t : c.times) {
+      if (g.metric == "velocity_linf") v = std::max(v, t.velocity_domain.linf);
+      else if (t.interface)
+        v = std::max(v, (g.metric == "interface_hausdorff_dx" ? t.interface->hausdorff : t.interface->mean) / c.dx);
+    }
+    res.value = v;
+    res.message = fmt::format("over {} common snapshots", c.times.size());
+    return res;
+  }
+  RunRequest req{g.scene, g.backend, dir + "/run.h5", g.sets};
+  RunOutcome o = run_requests({req}, 1).front();
+  if (o.exit_code == exit_bad_input || !std::filesystem::exists(req.out)) {
+    res.message = "the run exited with " + std::to_string(o.exit_code) + ": " + o.log;
+    return res;
+  }
+  res.value = run_metric(g.metric, o, req.out);
+  res.message = o.exit_code == exit_blew_up ? "the run blew up: " + o.log : "";
+  return res;
+}
+
+std::string xml_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '<') out += "&lt;";
+    else if (c == '>') out += "&gt;";
+    else if (c == '&') out += "&amp;";
+    else if (c == '"') out += "&quot;";
+    else out += c;
+  }
+  return out;
+}
+
+int gate(const GateArgs& a) {
+  std::vector<Gate> gates;
+  try {
+    gates = read_gate_file(a.file);
+  } catch (const SceneError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return exit_bad_input;
+  }
+  std::string dir = a.out.empty() ? "gate-" + std::filesystem::path(a.file).stem().string() : a.out;
+  std::vector<GateResult> results;
+  int failures = 0;
+  if (!a.json) std::cout << fmt::format("{:<48} {:>12} {:>14} {:>6} {:>8}\n", "gate", "value", "bound", "", "time_s");
+  for (const Gate& g : gates) {
+    auto start = std::chrono::steady_clock::now();
+    GateResult r;
+    try {
+      r = evaluate(g, dir + "/" + slug(g.name), a.jobs);
+    } catch (const std::exception& e) {
+      r.message = e.what();
+    }
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    r.passed = r.value && std::isfinite(*r.value) && (g.max ? *r.value <= *g.max : *r.value >= *g.min);
+    if (!r.passed) ++failures;
+    if (!a.json)
+      std::cout << fmt::format("{:<48} {:>12} {:>14} {:>6} {:>8.1f}{}\n", g.name,
+                               r.value ? fmt::format("{:.4g}", *r.value) : "-",
+                               g.max ? fmt::format("<= {:.4g}", *g.max) : fmt::format(">= {:.4g}", *g.min),
+                               r.passed ? "pass" : "FAIL", r.seconds, r.message.empty() ? "" : "  " + r.message);
+    results.push_back(r);
+  }
+  if (a.json) {
+    nlohmann::json j = nlohmann::json::array();
+    for (size_t k = 0; k < gates.size(); ++k)
+      j.push_back({{"name", gates[k].name}, {"metric", gates[k].metric},
+                   {"value", results[k].value ? nlohmann::json(*results[k].value) : nlohmann::json(nullptr)},
+                   {"max", gates[k].max ? nlohmann::json(*gates[k].max) : nlohmann::json(nullptr)},
+                   {"min", gates[k].min ? nlohmann::json(*gates[k].min) : nlohmann::json(nullptr)},
+                   {"passed", results[k].passed}, {"message", results[k].message}, {"seconds", results[k].seconds}});
+    std::cout << nlohmann::json{{"file", a.file}, {"failures", failures}, {"gates", j}}.dump(2) << "\n";
+  } else {
+    std::cout << fmt::format("{} of {} gates passed\n", gates.size() - failures, gates.size());
+  }
+  if (!a.junit.empty()) {
+    double total = 0;
+    for (const auto& r : results) total += r.seconds;
+    std::ofstream x(a.junit + ".partial");
+    x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n"
+      << fmt::format(" <testsuite name=\"fsiv gate {}\" tests=\"{}\" failures=\"{}\" time=\"{:.3f}\">\n",
+                     xml_escape(a.file), gates.size(), failures, total);
+    for (size_t k = 0; k < gates.size(); ++k) {
+      const Gate& g = gates[k];
+      const GateResult& r = results[k];
+      x << fmt::format("  <testcase classname=\"fsiv.gate.{}\" name=\"{}\" time=\"{:.3f}\"", xml_escape(g.metric),
+                       xml_escape(g.name), r.seconds);
+      if (r.passed) {
+        x << "/>\n";
+        continue;
+      }
+      std::string what = r.value ? fmt::format("{} = {:.6g}, bound {} {:.6g}", g.metric, *r.value, g.max ? "<=" : ">=",
+                                               g.max ? *g.max : *g.min)
+                                 : "not evaluated";
+      x << ">\n   <failure message=\"" << xml_escape(what) << "\">" << xml_escape(r.message) << "</failure>\n  </testcase>\n";
+    }
+    x << " </testsuite>\n</testsuites>\n";
+    x.close();
+    std::filesystem::rename(a.junit + ".partial", a.junit);
+  }
+  return failures ? exit_check_failed : exit_ok;
+}
+
+}  // namespace
+
+CommandRunner add_gate_command(CLI::App& app) {
+  auto a = std::make_shared<GateArgs>();
+  CLI::App* c = app.add_subcommand("gate", "Check accuracy gates from a TOML file (data/gates/*.toml); exit 1 if any fails");
+  c->add_option("file", a->file, "Gate file")->required()->check(CLI::ExistingFile);
+  c->add_option("--junit", a->junit, "Also write JUnit XML here (one testcase per gate)");
+  c->add_option("--out", a->out, "Folder for the gates' runs (default: gate-FILE-STEM)");
+  c->add_option("--jobs", a->jobs, "Runs at once within a gate (default 2)")->check(CLI::Range(1, 64));
+  c->add_flag("--json", a->json, "Print the results as JSON");
+  c->footer("Gate file format, metrics and bounds: compare/gate_file.hpp and the README.\n"
+            "Exit codes: 0 all gates pass, 1 a gate fails (or could not be evaluated), 2 a malformed gate file.");
+  return [a] { return gate(*a); };
+}
+
+}  // namespace fsiv

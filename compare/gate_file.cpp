@@ -1,0 +1,131 @@
+#include "gate_file.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <set>
+
+#include "scene.hpp"
+
+namespace fsiv {
+
+const std::vector<std::string>& run_metrics() {
+  static const std::vector<std::string> m{"completed", "volume_change", "max_volume_change", "max_velocity_inside",
+                                          "max_stress", "wall_s"};
+  return m;
+}
+const std::vector<std::string>& pair_metrics() {
+  static const std::vector<std::string> m{"interface_hausdorff_dx", "interface_mean_dx", "velocity_linf"};
+  return m;
+}
+const std::vector<std::string>& ladder_metrics() {
+  static const std::vector<std::string> m{"order", "error"};
+  return m;
+}
+
+namespace {
+
+std::string joined(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+std::string resolve_scene(const std::string& scene, const std::string& gate_file) {
+  namespace fs = std::filesystem;
+  if (fs::path(scene).is_absolute() || fs::exists(scene)) return scene;
+  for (fs::path dir = fs::absolute(gate_file).parent_path(); !dir.empty(); dir = dir.parent_path()) {
+    if (fs::exists(dir / scene)) return (dir / scene).string();
+    if (dir == dir.root_path()) break;
+  }
+  return scene;
+}
+
+}  // namespace
+
+std::vector<Gate> read_gate_file(const std::string& path) {
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    throw SceneError(path, static_cast<long>(e.source().begin.line), "", std::string(e.description()));
+  }
+  for (const auto& [k, v] : root)
+    if (k.str() != "gate") throw SceneError(path, static_cast<long>(v.source().begin.line), std::string(k.str()), "unknown key; a gate file holds [[gate]] tables");
+  const toml::array* gates = root["gate"].as_array();
+  if (!gates || gates->empty()) throw SceneError(path, 0, "gate", "the file holds no [[gate]] table");
+  std::vector<Gate> out;
+  std::set<std::string> names;
+  for (const toml::node& node : *gates) {
+    const toml::table* t = node.as_table();
+    long line = static_cast<long>(node.source().begin.line);
+    if (!t) throw SceneError(path, line, "gate", "must be a table ([[gate]])");
+    Gate g;
+    g.line_number = line;
+    auto fail = [&](const std::string& key, const std::string& what) {
+      const toml::node* n = t->get(key);
+      throw SceneError(path, n ? static_cast<long>(n->source().begin.line) : line, "gate." + key, what);
+    };
+    auto string = [&](const std::string& key, bool required) -> std::string {
+      const toml::node* n = t->get(key);
+      if (!n) {
+        if (required) fail(key, "is required");
+        return "";
+      }
+      if (!n->is_string()) fail(key, "must be a string");
+      return std::string(*n->value<std::string>());
+    };
+    auto number = [&](const std::string& key) -> std::optional<double> {
+      const toml::node* n = t->get(key);
+      if (!n) return std::nullopt;
+      if (!n->is_number()) fail(key, "must be a number");
+      return *n->value<double>();
+    };
+    static const std::set<std::string> known{"name", "scene", "backend", "set", "metric", "max",
+                                             "min", "ladder", "line", "norm", "time"};
+    for (const auto& [k, v] : *t)
+      if (!known.count(std::string(k.str()))) fail(std::string(k.str()), "unknown key");
+    g.name = string("name", true);
+    if (!names.insert(g.name).second) fail("name", "'" + g.name + "' names two gates");
+    g.scene = string("scene", true);
+    g.backend = string("backend", true);
+    g.metric = string("metric", true);
+    if (const toml::node* s = t->get("set")) {
+      const toml::array* a = s->as_array();
+      if (!a) fail("set", "must be an array of \"key=value\" strings");
+      for (const toml::node& e : *a) {
+        if (!e.is_string()) fail("set", "must be an array of \"key=value\" strings");
+        g.sets.push_back(std::string(*e.value<std::string>()));
+      }
+    }
+    g.max = number("max");
+    g.min = number("min");
+    if (g.max.has_value() == g.min.has_value()) fail(g.max ? "min" : "max", "give exactly one bound: max or min");
+    if (const toml::node* l = t->get("ladder")) {
+      const toml::array* a = l->as_array();
+      if (!a) fail("ladder", "must be an array of cell counts");
+      for (const toml::node& e : *a) {
+        if (!e.is_integer()) fail("ladder", "must be an array of cell counts");
+        g.ladder.push_back(static_cast<int>(*e.value<int64_t>()));
+      }
+      g.line = string("line", true);
+      g.norm = t->get("norm") ? string("norm", false) : "l2";
+      if (g.norm != "l1" && g.norm != "l2" && g.norm != "linf") fail("norm", "must be l1, l2 or linf");
+      g.time = number("time").value_or(0.0);
+    }
+    const std::vector<std::string> backends{"sls", "zfm", "none", "pair"};
+    if (std::find(backends.begin(), backends.end(), g.backend) == backends.end())
+      fail("backend", "'" + g.backend + "' is not one of " + joined(backends));
+    const auto& valid = !g.ladder.empty() ? ladder_metrics() : g.backend == "pair" ? pair_metrics() : run_metrics();
+    if (!g.ladder.empty() && g.backend == "pair") fail("backend", "a ladder runs one back-end, not a pair");
+    if (std::find(valid.begin(), valid.end(), g.metric) == valid.end())
+      fail("metric", "'" + g.metric + "' is not one of " + joined(valid) + " for this gate");
+    g.scene = resolve_scene(g.scene, path);
+    if (!std::filesystem::exists(g.scene)) fail("scene", "no such file: " + g.scene);
+    out.push_back(g);
+  }
+  return out;
+}
+
+}  // namespace fsiv

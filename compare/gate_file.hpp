@@ -1,0 +1,45 @@
+#pragma once
+/// \file gate_file.hpp
+/// Accuracy gates (fsiv gate): a TOML file of `[[gate]]` tables, each a scene, a back-end,
+/// a metric and one bound. Malformed files raise SceneError (file, line, key).
+///
+///   [[gate]]
+///   name    = "Couette, SLS, 32 cells: volume kept"   # unique
+///   scene   = "data/scenes/couette_elastic_layer.toml" # from the current folder, else
+///                                                      # from the gate file's folder up
+///   backend = "sls"          # sls | zfm | none: one run;  pair: sls and zfm
+///   set     = ["grid.ny=32", "grid.nx=4"]              # overrides (optional)
+///   metric  = "max_volume_change"
+///   max     = 1e-3           # or min = ...
+///
+/// Metrics of one run: completed (1 or 0), volume_change (|dV/V| at the end),
+/// max_volume_change, max_velocity_inside (at the end), max_stress (over the run),
+/// wall_s. Of a pair: interface_hausdorff_dx, interface_mean_dx (max over the common
+/// snapshots), velocity_linf (max over them of the domain L-inf of |u_sls - u_zfm|).
+/// Of a ladder (with `ladder = [16, 32, 64]`, `line = "x=0.5"`, optional `norm` (l2) and
+/// `time`): order (least squares, against the finest run), error (the finest
+/// non-reference level's).
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace fsiv {
+
+struct Gate {
+  std::string name, scene, backend, metric;
+  std::vector<std::string> sets;
+  std::optional<double> max, min;
+  std::vector<int> ladder;  ///< empty: not a ladder gate
+  std::string line, norm = "l2";
+  double time = 0;
+  long line_number = 0;
+};
+
+const std::vector<std::string>& run_metrics();
+const std::vector<std::string>& pair_metrics();
+const std::vector<std::string>& ladder_metrics();
+
+/// Reads and checks a gate file; scene paths come back resolved.
+std::vector<Gate> read_gate_file(const std::string& path);
+
+}  // namespace fsiv

@@ -1,0 +1,46 @@
+#pragma once
+/// \file study_runs.hpp
+/// The runs behind fsiv pair, converge and gate: each an `fsiv run` child process
+/// (process_pool.hpp) writing OUT.h5, its JSON summary OUT.run.json and its log OUT.log.
+#include <string>
+#include <vector>
+
+#include "ladder.hpp"
+
+namespace fsiv {
+
+struct RunRequest {
+  std::string scene, backend, out;  ///< out: the run file (.h5)
+  std::vector<std::string> sets;
+};
+
+struct RunOutcome {
+  int exit_code = -1;
+  double wall_s = 0;  ///< the solver's wall time, from the run file (0 if it has none)
+  std::string log;    ///< the child's standard error
+};
+
+/// The fsiv executable children run: $FSIV_EXECUTABLE if set, else this process's own.
+std::string fsiv_executable();
+
+/// Runs the requests, `jobs` at a time. Throws std::runtime_error if a child cannot start.
+std::vector<RunOutcome> run_requests(const std::vector<RunRequest>& requests, int jobs);
+
+/// One back-end's ladder: its runs' errors against its finest run, and the orders.
+struct LadderStudy {
+  std::string backend;
+  std::vector<LadderLevel> levels;
+  std::vector<RunOutcome> runs;    ///< one per level
+  std::vector<LineError> errors;   ///< one per level but the finest
+  OrderTable orders;               ///< in the chosen norm
+  std::string failure;             ///< why there is no table ("" if there is)
+};
+
+/// Runs `levels` of `scene` for each back-end into DIR/BACKEND_N.h5 (all levels end at the
+/// scene's time.end, or `time` if > 0) and measures u along `line` in norm `norm`.
+std::vector<LadderStudy> run_ladders(const std::string& scene, const std::vector<std::string>& sets,
+                                     const std::vector<std::string>& backends, const std::vector<int>& cells,
+                                     const std::string& line, const std::string& norm, double time,
+                                     const std::string& dir, int jobs);
+
+}  // namespace fsiv
