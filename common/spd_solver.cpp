@@ -7,8 +7,6 @@
 
 namespace fsiv {
 
-namespace {
-
 /// CHOLMOD's supernodal solves call BLAS on small blocks: OpenBLAS's worker threads
 /// then spin (sched_yield) and double the CPU time for no speed-up (measured at 256^2:
 /// 1.9 CPUs busy, same wall time). One thread per solver process; runs in parallel
@@ -22,8 +20,6 @@ void use_one_blas_thread() {
   }();
   (void)done;
 }
-
-}  // namespace
 
 SpdSolver::SpdSolver(std::string name, int refactor_after, double tolerance, int settle_solves)
     : name_(std::move(name)), refactor_after_(refactor_after), tolerance_(tolerance), settle_solves_(settle_solves) {

@@ -20,6 +20,10 @@
 
 namespace fsiv {
 
+/// Pins OpenBLAS (if it is the BLAS) to one thread, once per process: CHOLMOD's
+/// supernodal factorizations call BLAS on small blocks, and its worker threads spin.
+void use_one_blas_thread();
+
 struct SolveReport {
   int iterations = 0;     ///< PCG iterations; 0 for a direct solve
   bool refactored = false;

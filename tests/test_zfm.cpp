@@ -122,7 +122,7 @@ TEST_CASE("ZFM Couette sandwich: within 2 % of V at 64 cells", "[zfm]") {
   CHECK(e64[1] <= 0.02);
 }
 
-TEST_CASE("ZFM Couette sandwich: order >= 0.9 from 64 to 128 cells (does not hold yet)", "[zfm][long]") {
+TEST_CASE("ZFM Couette sandwich: order >= 0.9 from 64 to 128 cells", "[zfm][long]") {
   auto e64 = test::couette_errors(64, "zfm"), e128 = test::couette_errors(128, "zfm");
   std::printf("Couette sandwich (ZFM)  cells   t = 4     t = 4.8   (|u - u_exact|max / V)\n");
   std::printf("                          64  %.4f    %.4f\n", e64[0], e64[1]);

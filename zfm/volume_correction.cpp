@@ -1,5 +1,7 @@
 #include "volume_correction.hpp"
 
+#include "spd_solver.hpp"
+
 #include <Eigen/CholmodSupport>
 #include <Eigen/SparseCore>
 #include <cmath>
@@ -84,14 +86,16 @@ double volume_error(const TriangleMesh& m, bool axisymmetric, VolumeMeasure meas
 }
 
 struct VolumeCorrector::Factor {
-  Eigen::CholmodSimplicialLLT<Sparse> llt;
+  Eigen::CholmodSupernodalLLT<Sparse> llt;
   bool analysed = false;
   size_t elements = 0;
   int dofs = 0;
 };
 
 VolumeCorrector::VolumeCorrector(double max_step, VolumeMeasure measure)
-    : factor_(std::make_unique<Factor>()), max_step_(max_step), measure_(measure) {}
+    : factor_(std::make_unique<Factor>()), max_step_(max_step), measure_(measure) {
+  use_one_blas_thread();
+}
 VolumeCorrector::~VolumeCorrector() = default;
 VolumeCorrector::VolumeCorrector(VolumeCorrector&&) noexcept = default;
 VolumeCorrector& VolumeCorrector::operator=(VolumeCorrector&&) noexcept = default;
@@ -120,12 +124,10 @@ VolumeCorrectionReport VolumeCorrector::correct(TriangleMesh& m, const std::vect
   factor_->elements = m.elements();
   factor_->dofs = ndof;
   auto& llt = factor_->llt;
-  while (rep.final_error > tolerance && rep.iterations < max_iterations) {
-    std::vector<Eigen::Triplet<double, int>> entries;
-    Eigen::VectorXd r;
-    residuals(m, axisymmetric, measure_, &dof, r, &entries);
-    Sparse G(static_cast<int>(r.size()), ndof);
-    G.setFromTriplets(entries.begin(), entries.end());
+  // G^T G is factored afresh every iteration: keeping the factor across steps (a chord
+  // method, half the cost) left the error at 1e-11 instead of 1e-15 and let it run away
+  // on the elastic-wall cavity at t = 8.8.
+  auto factor = [&](const Sparse& G) {
     Sparse N = Sparse(G.transpose()) * G;
     Eigen::VectorXd diag = N.diagonal();
     for (int d = 0; d < ndof; ++d) N.coeffRef(d, d) += 1e-6 * diag(d) + 1e-300;
@@ -135,7 +137,17 @@ VolumeCorrectionReport VolumeCorrector::correct(TriangleMesh& m, const std::vect
     }
     llt.factorize(N);
     if (llt.info() != Eigen::Success) throw std::runtime_error("ZFM volume correction: CHOLMOD could not factor G^T G");
-    Eigen::VectorXd dx = llt.solve(-(G.transpose() * r));
+  };
+  while (rep.final_error > tolerance && rep.iterations < max_iterations) {
+    std::vector<Eigen::Triplet<double, int>> entries;
+    Eigen::VectorXd r;
+    residuals(m, axisymmetric, measure_, &dof, r, &entries);
+    Sparse G(static_cast<int>(r.size()), ndof);
+    G.setFromTriplets(entries.begin(), entries.end());
+    const Eigen::VectorXd rhs = -(G.transpose() * r);
+    factor(G);
+    const std::vector<Point2> before = m.x;
+    Eigen::VectorXd dx = llt.solve(rhs);
     // Trust region: no node moves more than max_step in one iteration. Directions that
     // G barely sees (where it is close to rank deficient) would otherwise take large
     // moves for a tiny gain, and the grid's velocity never brings such element-scale
@@ -148,7 +160,6 @@ VolumeCorrectionReport VolumeCorrector::correct(TriangleMesh& m, const std::vect
       largest = std::max(largest, std::sqrt(d2));
     }
     if (largest > max_step_) dx *= max_step_ / largest;
-    const std::vector<Point2> before = m.x;
     for (size_t n = 0; n < m.nodes(); ++n)
       for (int c = 0; c < 2; ++c)
         if (int d = dof[2 * n + c]; d >= 0) m.x[n][c] += dx(d);
