@@ -79,6 +79,10 @@ void Hdf5Group::write(const std::string& name, const std::vector<double>& data, 
   write_array(id_, path_, name, data, std::move(dims), H5T_NATIVE_DOUBLE);
 }
 
+void Hdf5Group::write(const std::string& name, const std::vector<int>& data, std::vector<hsize_t> dims) {
+  write_array(id_, path_, name, data, std::move(dims), H5T_NATIVE_INT);
+}
+
 std::vector<double> Hdf5Group::read(const std::string& name, std::vector<hsize_t>* dims) const {
   if (!has(name)) fail("no such dataset", path_ + "/" + name);
   Handle set{H5Dopen2(id_, name.c_str(), H5P_DEFAULT), H5Dclose};

@@ -28,6 +28,7 @@ class Hdf5Group {
   std::vector<std::string> children() const;
 
   void write(const std::string& name, const std::vector<double>& data, std::vector<hsize_t> dims = {});
+  void write(const std::string& name, const std::vector<int>& data, std::vector<hsize_t> dims = {});
   std::vector<double> read(const std::string& name, std::vector<hsize_t>* dims = nullptr) const;
 
   void set_attribute(const std::string& name, const std::string& value);

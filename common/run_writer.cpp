@@ -96,7 +96,7 @@ void RunWriter::write_fields(const Grid& g, const VelocityField& vel, const Cell
       s.write("solid_phi_s", phi.interior(), {ny, nx});
     }
   }
-  snapshots_.emplace_back(name, t);
+  snapshots_.push_back({name, t, extras ? extras->solid().snapshot_meshes() : std::vector<SnapshotMesh>{}});
   file_->flush();
 }
 
@@ -149,11 +149,15 @@ void RunWriter::write_xdmf() const {
     std::string cells = std::to_string(ny) + " " + std::to_string(nx);
     out << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
         << "  <Grid Name=\"run\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-    for (const auto& [name, t] : snapshots_) {
-      std::string base = "/snapshots/" + name + "/";
-      out << "   <Grid Name=\"" << name << "\" GridType=\"Uniform\">\n"
-          << "    <Time Value=\"" << t << "\"/>\n"
-          << "    <Topology TopologyType=\"2DRectMesh\" Dimensions=\"" << ny + 1 << " " << nx + 1 << "\"/>\n"
+    for (const SnapshotEntry& snap : snapshots_) {
+      std::string base = "/snapshots/" + snap.name + "/";
+      const bool spatial = !snap.meshes.empty();
+      if (spatial)
+        out << "   <Grid Name=\"" << snap.name << "\" GridType=\"Collection\" CollectionType=\"Spatial\">\n"
+            << "    <Time Value=\"" << snap.t << "\"/>\n";
+      out << "   <Grid Name=\"" << (spatial ? "fluid" : snap.name) << "\" GridType=\"Uniform\">\n";
+      if (!spatial) out << "    <Time Value=\"" << snap.t << "\"/>\n";
+      out << "    <Topology TopologyType=\"2DRectMesh\" Dimensions=\"" << ny + 1 << " " << nx + 1 << "\"/>\n"
           << "    <Geometry GeometryType=\"VXVY\">\n     " << item(std::to_string(nx + 1), "/grid/x_nodes")
           << "\n     " << item(std::to_string(ny + 1), "/grid/y_nodes") << "\n    </Geometry>\n"
           << "    <Attribute Name=\"p\" AttributeType=\"Scalar\" Center=\"Cell\">\n     "
@@ -161,6 +165,14 @@ void RunWriter::write_xdmf() const {
           << "    <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Cell\">\n     "
           << item(cells + " 3", base + "velocity_cell") << "\n    </Attribute>\n"
           << "   </Grid>\n";
+      for (const SnapshotMesh& mesh : snap.meshes)
+        out << "   <Grid Name=\"" << mesh.name << "\" GridType=\"Uniform\">\n"
+            << "    <Topology TopologyType=\"Triangle\" NumberOfElements=\"" << mesh.triangles << "\">\n"
+            << "     <DataItem Dimensions=\"" << mesh.triangles << " 3\" NumberType=\"Int\" Format=\"HDF\">" << h5 << ":"
+            << base << mesh.name << "_triangles</DataItem>\n    </Topology>\n"
+            << "    <Geometry GeometryType=\"XY\">\n     " << item(std::to_string(mesh.nodes) + " 2", base + mesh.name + "_nodes")
+            << "\n    </Geometry>\n   </Grid>\n";
+      if (spatial) out << "   </Grid>\n";
     }
     out << "  </Grid>\n </Domain>\n</Xdmf>\n";
   }

@@ -10,6 +10,8 @@
 ///                volume_<fluid> (each fluid after the first), and with a solid
 ///                solid_volume, solid_volume_change, solid_max_velocity_inside, solid_max_stress
 ///                and solid_<name> for each of the back-end's extra diagnostics
+/// The XDMF sidecar shows the grid fields and, for a Lagrangian back-end, its meshes
+/// (SolidModel::snapshot_meshes) at each snapshot time.
 ///   /snapshots/NNNNNN   attributes time, step, last_good; datasets
 ///                u_xface [ny][nx+1], v_yface [ny+1][nx], p_cell [ny][nx],
 ///                velocity_cell [ny][nx][3] (face averages, for ParaView), with a solid
@@ -52,7 +54,12 @@ class RunWriter {
   std::string path_, partial_;
   std::unique_ptr<Hdf5File> file_;
   Grid grid_;
-  std::vector<std::pair<std::string, double>> snapshots_;  // group name, time
+  struct SnapshotEntry {
+    std::string name;  ///< group name
+    double t;
+    std::vector<SnapshotMesh> meshes;
+  };
+  std::vector<SnapshotEntry> snapshots_;
   std::vector<std::string> names_;
   std::vector<std::vector<double>> series_;
   bool finished_ = false;

@@ -41,6 +41,13 @@ struct SolidDiagnostics {
   std::vector<double> extra;
 };
 
+/// A triangle mesh a back-end writes into each snapshot, for the XDMF sidecar (ParaView):
+/// datasets NAME_nodes [nodes][2] (double) and NAME_triangles [triangles][3] (int).
+struct SnapshotMesh {
+  std::string name;
+  size_t nodes = 0, triangles = 0;
+};
+
 class SolidModel {
  public:
   virtual ~SolidModel() = default;
@@ -60,6 +67,8 @@ class SolidModel {
   virtual SolidDiagnostics diagnostics(bool with_interface) const = 0;
   /// Names of SolidDiagnostics::extra (time-series columns "solid_<name>"); none by default.
   virtual std::vector<std::string> extra_diagnostic_names() const { return {}; }
+  /// The meshes `write` puts into a snapshot (none for an Eulerian back-end).
+  virtual std::vector<SnapshotMesh> snapshot_meshes() const { return {}; }
   /// Writes the back-end's own fields into a snapshot group.
   virtual void write(Hdf5Group& snapshot) const = 0;
 };

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -35,6 +36,12 @@ TEST_CASE("SLS and ZFM on the Couette sandwich: interfaces within 1 dx, velociti
   }
   CHECK(c.a.backend == "sls");
   CHECK(c.b.backend == "zfm");
+  // ParaView sees ZFM's mesh next to the grid at each snapshot.
+  std::ifstream xmf(dir + "/zfm.xmf");
+  std::string text((std::istreambuf_iterator<char>(xmf)), std::istreambuf_iterator<char>());
+  CHECK(text.find("CollectionType=\"Spatial\"") != std::string::npos);
+  CHECK(text.find("TopologyType=\"Triangle\"") != std::string::npos);
+  CHECK(text.find("zfm_layer_triangles") != std::string::npos);
   CHECK_THROWS_AS(compare_runs(dir + "/sls.h5", dir + "/missing.h5", {}), std::exception);
 }
 

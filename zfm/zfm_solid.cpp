@@ -458,17 +458,24 @@ void ZfmSolid::set_displacement(size_t k, const std::function<std::array<double,
   refresh(b);
 }
 
+std::vector<SnapshotMesh> ZfmSolid::snapshot_meshes() const {
+  std::vector<SnapshotMesh> out;
+  for (const Body& b : bodies_) out.push_back({"zfm_" + b.spec.name, b.mesh.nodes(), b.mesh.elements()});
+  return out;
+}
+
 void ZfmSolid::write(Hdf5Group& snapshot) const {
   const std::vector<hsize_t> dims{static_cast<hsize_t>(grid_.ny), static_cast<hsize_t>(grid_.nx)};
   for (const Body& b : bodies_) {
     const TriangleMesh& m = b.mesh;
-    std::vector<double> x, X, tri, stress;
+    std::vector<double> x, X, stress;
+    std::vector<int> tri;
     for (size_t n = 0; n < m.nodes(); ++n) {
       x.insert(x.end(), {m.x[n].x(), m.x[n].y()});
       X.insert(X.end(), {m.X[n].x(), m.X[n].y()});
       stress.insert(stress.end(), b.nodal_stress[n].begin(), b.nodal_stress[n].end());
     }
-    for (const auto& t : m.tri) tri.insert(tri.end(), {double(t[0]), double(t[1]), double(t[2])});
+    for (const auto& t : m.tri) tri.insert(tri.end(), t.begin(), t.end());
     const std::string base = "zfm_" + b.spec.name + "_";
     snapshot.write(base + "nodes", x, {m.nodes(), 2});
     snapshot.write(base + "reference", X, {m.nodes(), 2});

@@ -67,6 +67,7 @@ class ZfmSolid final : public SolidModel {
   SolidDiagnostics diagnostics(bool with_interface) const override;
   std::vector<std::string> extra_diagnostic_names() const override;
   void write(Hdf5Group& snapshot) const override;
+  std::vector<SnapshotMesh> snapshot_meshes() const override;
 
   size_t bodies() const { return bodies_.size(); }
   const TriangleMesh& mesh(size_t k) const { return bodies_.at(k).mesh; }
