@@ -207,7 +207,7 @@ StepRecord Simulation::step_prescribed(double dt) {
     rec.region_volumes = fluid_->region_volumes();
     if (solid_->present()) {
       SolidDiagnostics d = solid_->diagnostics(false);
-      rec.solid = {d.volume, d.volume_change, d.max_velocity_inside, d.max_stress};
+      rec.solid = {d.volume, d.volume_change, d.max_velocity_inside, d.max_stress, d.elastic_energy};
       rec.solid.insert(rec.solid.end(), d.extra.begin(), d.extra.end());
     }
   }
@@ -306,7 +306,7 @@ StepRecord Simulation::step(double dt) {
     rec.region_volumes = fluid_->region_volumes();
     if (solid_->present()) {
       SolidDiagnostics d = solid_->diagnostics(false);
-      rec.solid = {d.volume, d.volume_change, d.max_velocity_inside, d.max_stress};
+      rec.solid = {d.volume, d.volume_change, d.max_velocity_inside, d.max_stress, d.elastic_energy};
       rec.solid.insert(rec.solid.end(), d.extra.begin(), d.extra.end());
     }
   }

@@ -42,7 +42,7 @@ struct StepRecord {
   int viscous_iterations = 0, projection_iterations = 0;
   PhaseTimes phase_s{};
   std::vector<double> region_volumes;  ///< one per fluid after the first
-  /// volume, volume_change, max_velocity_inside, max_stress, then the back-end's extra
+  /// volume, volume_change, max_velocity_inside, max_stress, elastic_energy, then the back-end's extra
   /// figures (SolidModel::extra_diagnostic_names), when a solid is present
   std::vector<double> solid;
 };

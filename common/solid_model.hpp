@@ -36,6 +36,9 @@ struct SolidDiagnostics {
   double volume_change = 0.0;        ///< (V - V0) / V0
   double max_velocity_inside = 0.0;  ///< max |u| where phi_s < 0
   double max_stress = 0.0;           ///< max |sigma| (Frobenius)
+  /// (mu_s / 2) integral of (tr(A A^T) - d) over the solid: d = 2 planar (per unit
+  /// depth); axisymmetric, d = 3 with the hoop stretch, over the volume of revolution
+  double elastic_energy = 0.0;
   std::vector<Polyline> interface;
   /// Back-end specific figures, in the order of SolidModel::extra_diagnostic_names().
   std::vector<double> extra;

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace fsiv {
 
@@ -17,7 +18,8 @@ CommandRunner add_report_command(CLI::App& app);
 CommandRunner add_converge_command(CLI::App& app);
 CommandRunner add_gate_command(CLI::App& app);
 
-/// Writes DIR/report.html (compare/report.py) from DIR/compare.json and DIR/converge.json.
-int make_report(const std::string& dir, bool quiet);
+/// Writes DIR/report.html (compare/report.py) from DIR/compare.json and DIR/converge.json,
+/// with interface overlays at the snapshots nearest `overlay_times` (none: four spread).
+int make_report(const std::string& dir, bool quiet, const std::vector<double>& overlay_times = {});
 
 }  // namespace fsiv

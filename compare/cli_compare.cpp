@@ -28,7 +28,9 @@ nlohmann::json facts_json(const RunFacts& f) {
                    {"t_final", f.t_final},
                    {"volume_change_final", f.volume_change_final},
                    {"volume_change_max", f.volume_change_max},
-                   {"max_velocity_inside_final", f.max_velocity_inside_final}};
+                   {"max_velocity_inside_final", f.max_velocity_inside_final},
+                   {"kinetic_energy_final", f.kinetic_energy_final},
+                   {"elastic_energy_final", f.elastic_energy_final}};
   for (const auto& [p, s] : f.phase_s) j["phase_s"][p] = s;
   return j;
 }
@@ -93,10 +95,12 @@ int compare(const CompareArgs& a) {
 
 }  // namespace
 
-int make_report(const std::string& dir, bool quiet) {
+int make_report(const std::string& dir, bool quiet, const std::vector<double>& overlay_times) {
   const char* env = std::getenv("FSIV_PYTHON");
   std::string python = env && *env ? env : FSIV_PYTHON;
-  std::string cmd = python + " '" + FSIV_REPORT_SCRIPT + "' '" + dir + "'" + (quiet ? " > /dev/null" : "");
+  std::string cmd = python + " '" + FSIV_REPORT_SCRIPT + "' '" + dir + "'";
+  for (double t : overlay_times) cmd += fmt::format(" {:.17g}", t);
+  if (quiet) cmd += " > /dev/null";
   int rc = std::system(cmd.c_str());
   if (rc != 0) {
     std::cerr << "error: the report script failed (" << cmd << "); it needs python3-matplotlib and python3-h5py\n";
@@ -110,6 +114,7 @@ namespace {
 struct PairArgs {
   std::string scene, out, line;
   std::vector<std::string> sets;
+  std::vector<double> overlays;
   int jobs = 2;
   bool json = false, quiet = false, no_report = false;
 };
@@ -161,7 +166,7 @@ int pair(const PairArgs& a) {
     return exit_bad_input;
   }
   if (!a.no_report) {
-    if (int rc = make_report(dir, a.quiet || a.json); rc != exit_ok) return rc;
+    if (int rc = make_report(dir, a.quiet || a.json, a.overlays); rc != exit_ok) return rc;
     if (!a.quiet && !a.json) std::cout << "report     " << dir << "/report.html\n";
   }
   return blew_up ? exit_blew_up : exit_ok;
@@ -190,6 +195,7 @@ CommandRunner add_pair_command(CLI::App& app) {
   c->add_option("--out", a->out, "Output folder (default: pair-SCENE-STEM)");
   c->add_option("--jobs", a->jobs, "Runs at once (default 2)")->check(CLI::Range(1, 64));
   c->add_option("--line", a->line, "Also compare u along x=VALUE or y=VALUE");
+  c->add_option("--overlay", a->overlays, "Draw the interfaces at the snapshot nearest this time (repeatable)");
   c->add_flag("--no-report", a->no_report, "Skip report.html");
   c->add_flag("--json", a->json, "Print the comparison as JSON");
   c->add_flag("--quiet", a->quiet, "Print nothing but errors");
@@ -199,10 +205,21 @@ CommandRunner add_pair_command(CLI::App& app) {
 }
 
 CommandRunner add_report_command(CLI::App& app) {
-  auto dir = std::make_shared<std::string>();
+  struct ReportArgs {
+    std::string dir;
+    std::vector<double> times;
+    bool json = false;
+  };
+  auto a = std::make_shared<ReportArgs>();
   CLI::App* c = app.add_subcommand("report", "Write DIR/report.html (PNG plots) from the outputs of fsiv pair / converge");
-  c->add_option("dir", *dir, "Folder written by fsiv pair or fsiv converge")->required()->check(CLI::ExistingDirectory);
-  return [dir] { return make_report(*dir, false); };
+  c->add_option("dir", a->dir, "Folder written by fsiv pair or fsiv converge")->required()->check(CLI::ExistingDirectory);
+  c->add_option("--time", a->times, "Draw the interfaces at the snapshot nearest this time (repeatable)");
+  c->add_flag("--json", a->json, "Print {\"report\": PATH}");
+  return [a] {
+    int rc = make_report(a->dir, a->json, a->times);
+    if (rc == exit_ok && a->json) std::cout << nlohmann::json{{"report", a->dir + "/report.html"}}.dump() << "\n";
+    return rc;
+  };
 }
 
 }  // namespace fsiv

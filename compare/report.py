@@ -2,8 +2,9 @@
 
 Reads DIR/compare.json (fsiv pair) with the two run files it names, and DIR/converge.json
 (fsiv converge) when present; writes DIR/report.html and DIR/*.png beside them.
-Plots: time series of both runs (max |u|, solid volume change, max |u| inside the solid),
-interface overlays (zero contour of solid_phi_s) at up to four snapshot times, and for a
+Plots: time series of both runs (max |u|, solid volume change, max |u| inside the solid,
+kinetic and elastic energy), interface overlays (zero contour of solid_phi_s) at the
+snapshots nearest the given times (default: four spread over the run), and for a
 convergence ladder the error against grid spacing (with reference slopes) and against
 run time.
 """
@@ -38,8 +39,9 @@ def snapshot_near(f, t):
 
 def series_plot(runs, out):
     names = [("max_velocity", "max |u|"), ("solid_volume_change", "solid volume change (V - V0)/V0"),
-             ("solid_max_velocity_inside", "max |u| inside the solid")]
-    fig, axes = plt.subplots(1, len(names), figsize=(5 * len(names), 3.6))
+             ("solid_max_velocity_inside", "max |u| inside the solid"), ("kinetic_energy", "kinetic energy"),
+             ("solid_elastic_energy", "elastic energy")]
+    fig, axes = plt.subplots(1, len(names), figsize=(4.2 * len(names), 3.6))
     for ax, (key, label) in zip(axes, names):
         for backend, f in runs:
             s = f["series"]
@@ -108,7 +110,7 @@ def converge_plots(conv, out_h, out_cost):
     plt.close(fig2)
 
 
-def main(folder):
+def main(folder, chosen):
     parts = ["<html><head><meta charset='utf-8'><title>fsiv report</title>",
              "<style>body{font-family:sans-serif;max-width:1400px}td,th{padding:2px 8px;text-align:right}"
              "table{border-collapse:collapse}tr:nth-child(even){background:#f3f3f3}</style></head><body>",
@@ -148,7 +150,9 @@ def main(folder):
         series_plot(runs, os.path.join(folder, "series.png"))
         parts.append("<h2>Time series</h2><img src='series.png'>")
         times = [t["t"] for t in c["times"]]
-        if len(times) > 4:
+        if chosen:
+            times = chosen
+        elif len(times) > 4:
             times = [times[int(round(k * (len(times) - 1) / 3))] for k in range(4)]
         if times:
             overlay_plot(runs, times, os.path.join(folder, "interfaces.png"))
@@ -167,6 +171,6 @@ def main(folder):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 2:
-        sys.exit("usage: report.py DIR")
-    main(sys.argv[1])
+    if len(sys.argv) < 2:
+        sys.exit("usage: report.py DIR [TIME ...]")
+    main(sys.argv[1], [float(t) for t in sys.argv[2:]])

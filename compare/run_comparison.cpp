@@ -39,7 +39,9 @@ RunFacts read_run_facts(const std::string& path) {
     for (double v : r.series("solid_volume_change")) f.volume_change_max = std::max(f.volume_change_max, std::fabs(v));
     f.volume_change_final = last_or_zero(r, "solid_volume_change");
     f.max_velocity_inside_final = last_or_zero(r, "solid_max_velocity_inside");
+    f.elastic_energy_final = last_or_zero(r, "solid_elastic_energy");
   }
+  f.kinetic_energy_final = last_or_zero(r, "kinetic_energy");
   for (const char* p : {"forces", "interfaces", "properties", "advection", "viscous", "projection", "diagnostics"}) {
     double total = 0;
     std::string name = std::string("phase_") + p + "_s";

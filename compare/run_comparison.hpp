@@ -12,7 +12,8 @@
 ///               or volume when axisymmetric); along a line, of u on its own points
 ///               (weights: the spacing along the line).
 /// Per run: status, steps, wall time, solid volume change (final and max |.|), max |u|
-/// inside the solid at the end, and the per-phase time totals.
+/// inside the solid at the end, kinetic and elastic energy at the end (their histories
+/// are the series kinetic_energy and solid_elastic_energy), and per-phase time totals.
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,6 +26,7 @@ struct RunFacts {
   std::string path, backend, status, reason;
   double steps = 0, wall_s = 0, t_final = 0;
   double volume_change_final = 0, volume_change_max = 0, max_velocity_inside_final = 0;
+  double kinetic_energy_final = 0, elastic_energy_final = 0;
   std::vector<std::pair<std::string, double>> phase_s;  ///< totals per phase
 };
 RunFacts read_run_facts(const std::string& path);

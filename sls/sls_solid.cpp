@@ -175,6 +175,10 @@ SolidDiagnostics SlsSolid::diagnostics(bool with_interface) const {
     v0 += b.volume0;
     CellStress s = stress(k);
     for_each_cell(grid_, [&](int i, int j) {
+      // W = (mu_s / 2)(tr(A A^T) - d) = (sigma_xx + sigma_yy + sigma_tt) / 2, weighted by chi
+      double chi = 1.0 - smoothed_heaviside(b.phi_s(i, j), eps_);
+      d.elastic_energy += chi * 0.5 * (s.xx(i, j) + s.yy(i, j) + s.tt(i, j)) * grid_.cell_volume(i) *
+                          (grid_.axisymmetric() ? 2 * M_PI : 1.0);
       if (b.phi_s(i, j) >= 0) return;
       d.max_stress = std::max(d.max_stress, stress_norm(s, i, j));
     });

@@ -431,7 +431,15 @@ SolidDiagnostics ZfmSolid::diagnostics(bool with_interface) const {
     v0 += b.volume0;
     for (const auto& s : b.nodal_stress)
       d.max_stress = std::max(d.max_stress, std::sqrt(s[0] * s[0] + s[1] * s[1] + 2 * s[2] * s[2] + s[3] * s[3]));
-    for (size_t e = 0; e < b.mesh.elements(); ++e) q = std::min(q, element_quality(b.mesh, e));
+    for (size_t e = 0; e < b.mesh.elements(); ++e) {
+      q = std::min(q, element_quality(b.mesh, e));
+      // W = (mu_s / 2)(tr(A A^T) - d) on the element's current area (volume)
+      const bool axi = grid_.axisymmetric();
+      ElementStrain st = element_strain(b.mesh, e, axi);
+      ElementGeometry eg = element_geometry(b.mesh, e, axi);
+      double tr = (st.A * st.A.transpose()).trace() + (axi ? st.hoop * st.hoop - 1 : 0.0) - 2;
+      d.elastic_energy += 0.5 * b.spec.shear_modulus * tr * eg.area * eg.rbar * (axi ? 2 * M_PI : 1.0);
+    }
     correction = std::max(correction, b.last_correction);
     error = std::max(error, b.last_volume_error);
     remeshes += b.remeshes;
