@@ -1,7 +1,12 @@
-// compare/metrics: interface distance, difference norms, observed orders, Richardson.
+// compare/metrics: interface distance, difference norms, observed orders, Richardson;
+// the shipped gate files.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
 
+#include "gate_file.hpp"
 #include "metrics.hpp"
 
 using namespace fsiv;
@@ -57,4 +62,12 @@ TEST_CASE("Orders: e = C h^p returns p, and Richardson recovers a known sequence
   CHECK(rich.extrapolated == Approx(2.0).margin(1e-5));
   CHECK_THROWS_AS(richardson(1.0, 1.0, 1.0, 2.0), std::invalid_argument);
   CHECK_THROWS_AS(observed_orders({0.1}, {0.2}), std::invalid_argument);
+}
+
+TEST_CASE("The shipped gate files parse, with their scenes found from the gate file's folder", "[metrics]") {
+  for (const char* name : {"ci", "paper"}) {
+    std::vector<Gate> gates = read_gate_file(std::string(FSIV_SOURCE_DIR) + "/data/gates/" + name + ".toml");
+    CHECK(gates.size() >= 6);
+    for (const Gate& g : gates) CHECK(std::filesystem::exists(g.scene));
+  }
 }
