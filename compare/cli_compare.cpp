@@ -115,7 +115,7 @@ struct PairArgs {
   std::string scene, out, line;
   std::vector<std::string> sets;
   std::vector<double> overlays;
-  int jobs = 2;
+  int jobs = default_jobs();
   bool json = false, quiet = false, no_report = false;
 };
 
@@ -193,7 +193,7 @@ CommandRunner add_pair_command(CLI::App& app) {
   c->add_option("scene", a->scene, "Scene file (data/scenes/*.toml) with a solid")->required()->check(CLI::ExistingFile);
   c->add_option("--set", a->sets, "Override a scene key for both runs (repeatable)")->allow_extra_args(false);
   c->add_option("--out", a->out, "Output folder (default: pair-SCENE-STEM)");
-  c->add_option("--jobs", a->jobs, "Runs at once (default 2)")->check(CLI::Range(1, 64));
+  c->add_option("--jobs", a->jobs, "Runs at once (default: 2 on two or more cores, else 1)")->check(CLI::Range(1, 64));
   c->add_option("--line", a->line, "Also compare u along x=VALUE or y=VALUE");
   c->add_option("--overlay", a->overlays, "Draw the interfaces at the snapshot nearest this time (repeatable)");
   c->add_flag("--no-report", a->no_report, "Skip report.html");

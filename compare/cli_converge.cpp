@@ -21,7 +21,7 @@ struct ConvergeArgs {
   std::string scene, out, line, norm = "l2", backends = "sls,zfm", ladder;
   std::vector<std::string> sets;
   double time = 0;
-  int jobs = 2;
+  int jobs = default_jobs();
   bool json = false, no_report = false;
 };
 
@@ -128,7 +128,7 @@ CommandRunner add_converge_command(CLI::App& app) {
   c->add_option("--backends", a->backends, "Comma-separated back-ends (default sls,zfm)");
   c->add_option("--set", a->sets, "Override a scene key in every run (repeatable)")->allow_extra_args(false);
   c->add_option("--out", a->out, "Output folder (default: converge-SCENE-STEM)");
-  c->add_option("--jobs", a->jobs, "Runs at once (default 2)")->check(CLI::Range(1, 64));
+  c->add_option("--jobs", a->jobs, "Runs at once (default: 2 on two or more cores, else 1)")->check(CLI::Range(1, 64));
   c->add_flag("--no-report", a->no_report, "Skip report.html");
   c->add_flag("--json", a->json, "Print converge.json");
   c->footer("Each level keeps the scene's aspect ratio (nx = N nx0 / ny0). Errors are of u along the line in the\n"

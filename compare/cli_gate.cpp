@@ -22,7 +22,7 @@ namespace {
 
 struct GateArgs {
   std::string file, junit, out;
-  int jobs = 2;
+  int jobs = default_jobs();
   bool json = false;
 };
 
@@ -190,7 +190,7 @@ CommandRunner add_gate_command(CLI::App& app) {
   c->add_option("file", a->file, "Gate file")->required()->check(CLI::ExistingFile);
   c->add_option("--junit", a->junit, "Also write JUnit XML here (one testcase per gate)");
   c->add_option("--out", a->out, "Folder for the gates' runs (default: gate-FILE-STEM)");
-  c->add_option("--jobs", a->jobs, "Runs at once within a gate (default 2)")->check(CLI::Range(1, 64));
+  c->add_option("--jobs", a->jobs, "Runs at once within a gate (default: 2 on two or more cores, else 1)")->check(CLI::Range(1, 64));
   c->add_flag("--json", a->json, "Print the results as JSON");
   c->footer("Gate file format, metrics and bounds: compare/gate_file.hpp and the README.\n"
             "Exit codes: 0 all gates pass, 1 a gate fails (or could not be evaluated), 2 a malformed gate file.");

@@ -4,11 +4,17 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include "hdf5_file.hpp"
 #include "process_pool.hpp"
 
 namespace fsiv {
+
+int default_jobs() {
+  unsigned cores = std::thread::hardware_concurrency();
+  return cores >= 2 ? 2 : 1;
+}
 
 std::string fsiv_executable() {
   const char* env = std::getenv("FSIV_EXECUTABLE");

@@ -20,6 +20,9 @@ struct RunOutcome {
   std::string log;    ///< the child's standard error
 };
 
+/// Runs at once by default: two where the machine has two cores or more, else one.
+int default_jobs();
+
 /// The fsiv executable children run: $FSIV_EXECUTABLE if set, else this process's own.
 std::string fsiv_executable();
 
