@@ -1,5 +1,6 @@
 #include "solid_coupling.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "fluid_model.hpp"
@@ -59,6 +60,22 @@ void add_split_coupling(const Grid& g, const BoundaryConditions& bc, CellStress 
       double f = (1.0 - smoothed_heaviside(p, eps)) * div - smoothed_delta(p, eps) * (sxy * px + syy * py);
       accel.v(i, j) += f / (0.5 * (rho(i, j - 1) + rho(i, j)));
     }
+}
+
+void add_coupling(const Grid& grid, const BoundaryConditions& bc, const CellStress& stress, const CellField& phi_s,
+                  double eps, const CellField& rho, bool split, VelocityField& accel) {
+  if (split)
+    add_split_coupling(grid, bc, stress, phi_s, eps, rho, accel);
+  else
+    add_conservative_coupling(grid, bc, stress, phi_s, eps, rho, accel);
+}
+
+double max_speed_inside(const Grid& grid, const CellField& uc, const CellField& vc, const CellField& phi_s,
+                        double floor) {
+  for_each_cell(grid, [&](int i, int j) {
+    if (phi_s(i, j) < 0) floor = std::max(floor, std::hypot(uc(i, j), vc(i, j)));
+  });
+  return floor;
 }
 
 double stress_norm(const CellStress& s, int i, int j) {

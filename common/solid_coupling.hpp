@@ -34,6 +34,14 @@ void add_conservative_coupling(const Grid& grid, const BoundaryConditions& bc, C
 void add_split_coupling(const Grid& grid, const BoundaryConditions& bc, CellStress stress, CellField phi_s, double eps,
                         const CellField& rho, VelocityField& accel);
 
+/// The conservative or (with `split`) the split form, as solid.coupling chooses.
+void add_coupling(const Grid& grid, const BoundaryConditions& bc, const CellStress& stress, const CellField& phi_s,
+                  double eps, const CellField& rho, bool split, VelocityField& accel);
+
+/// Max |u| of the cell-centred velocity over the cells inside (phi_s < 0), at least `floor`.
+double max_speed_inside(const Grid& grid, const CellField& uc, const CellField& vc, const CellField& phi_s,
+                        double floor);
+
 /// Frobenius norm of the stress at one cell, the hoop component included.
 double stress_norm(const CellStress& s, int i, int j);
 

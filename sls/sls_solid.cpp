@@ -126,12 +126,8 @@ void SlsSolid::set_displacement(size_t k, const std::function<std::array<double,
 }
 
 void SlsSolid::add_coupling_force(const FluidState& state, VelocityField& accel) const {
-  for (size_t k = 0; k < bodies_.size(); ++k) {
-    if (split_coupling_)
-      add_split_coupling(grid_, bc_, stress(k), bodies_[k].phi_s, eps_, state.density, accel);
-    else
-      add_conservative_coupling(grid_, bc_, stress(k), bodies_[k].phi_s, eps_, state.density, accel);
-  }
+  for (size_t k = 0; k < bodies_.size(); ++k)
+    add_coupling(grid_, bc_, stress(k), bodies_[k].phi_s, eps_, state.density, split_coupling_, accel);
 }
 
 void SlsSolid::advance(const FluidState& state, double dt) {
@@ -139,9 +135,7 @@ void SlsSolid::advance(const FluidState& state, double dt) {
   cell_velocity(grid_, state.velocity, uc, vc);
   max_velocity_inside_ = 0.0;
   for (Body& b : bodies_) {
-    for_each_cell(grid_, [&](int i, int j) {
-      if (b.phi_s(i, j) < 0) max_velocity_inside_ = std::max(max_velocity_inside_, std::hypot(uc(i, j), vc(i, j)));
-    });
+    max_velocity_inside_ = max_speed_inside(grid_, uc, vc, b.phi_s, max_velocity_inside_);
     const double band = b.spec.band_cells * grid_.min_spacing();
     const int sweeps = 2 * b.spec.band_cells;  // dtau = dx / 2 per sweep
     CellField ue = uc, ve = vc;  // the extended velocity

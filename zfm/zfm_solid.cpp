@@ -263,12 +263,8 @@ void ZfmSolid::signed_distance(CellField& phi_s) const {
 }
 
 void ZfmSolid::add_coupling_force(const FluidState& state, VelocityField& accel) const {
-  for (const Body& b : bodies_) {
-    if (split_coupling_)
-      add_split_coupling(grid_, bc_, b.cell_stress, b.phi_s, eps_, state.density, accel);
-    else
-      add_conservative_coupling(grid_, bc_, b.cell_stress, b.phi_s, eps_, state.density, accel);
-  }
+  for (const Body& b : bodies_)
+    add_coupling(grid_, bc_, b.cell_stress, b.phi_s, eps_, state.density, split_coupling_, accel);
 }
 
 void ZfmSolid::advance(const FluidState& state, double dt) {
@@ -276,9 +272,7 @@ void ZfmSolid::advance(const FluidState& state, double dt) {
   cell_velocity(grid_, state.velocity, uc, vc);
   max_velocity_inside_ = 0.0;
   for (Body& b : bodies_) {
-    for_each_cell(grid_, [&](int i, int j) {
-      if (b.phi_s(i, j) < 0) max_velocity_inside_ = std::max(max_velocity_inside_, std::hypot(uc(i, j), vc(i, j)));
-    });
+    max_velocity_inside_ = max_speed_inside(grid_, uc, vc, b.phi_s, max_velocity_inside_);
     TriangleMesh& m = b.mesh;
     {
       Stopwatch sw(timings_.interpolation);
