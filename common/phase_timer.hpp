@@ -1,16 +1,19 @@
 #pragma once
 /// \file phase_timer.hpp
 /// Named phases of one time step (Basilisk-style events) and their wall-clock timing.
-/// A phase that a scene does not build still appears, with zero time.
+/// A phase that a scene does not build still appears, with zero time: the stepper times a
+/// phase only when its module is present (forces: body forces and surface tension;
+/// coupling: the solid's force on the fluid; interfaces: the fluid level sets; solid: the
+/// solid's advance; properties: rho and mu when interfaces move; advection: momentum).
 #include <array>
 #include <chrono>
 
 namespace fsiv {
 
-enum class Phase { forces, interfaces, properties, advection, viscous, projection, diagnostics };
-constexpr int phase_count = 7;
-constexpr std::array<const char*, phase_count> phase_names{
-    "forces", "interfaces", "properties", "advection", "viscous", "projection", "diagnostics"};
+enum class Phase { forces, coupling, interfaces, solid, properties, advection, viscous, projection, diagnostics };
+constexpr int phase_count = 9;
+constexpr std::array<const char*, phase_count> phase_names{"forces",    "coupling", "interfaces", "solid",      "properties",
+                                                           "advection", "viscous",  "projection", "diagnostics"};
 
 using PhaseTimes = std::array<double, phase_count>;
 

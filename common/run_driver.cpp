@@ -3,6 +3,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <iomanip>
+#include <iostream>
 #include <memory>
 #include <sstream>
 
@@ -23,6 +25,25 @@ std::string watchdog(const Simulation& sim) {
   else if (std::max(u, v) > bound)
     os << "|" << (u > v ? "u" : "v") << "| = " << std::max(u, v) << " exceeds watchdog.max_velocity = " << bound;
   return os.str();
+}
+
+/// A fixed time.dt beyond the eq. (29) bound: the largest excess so far, warned about once.
+struct DtExcess {
+  double ratio = 1.0;
+  std::string message;
+};
+
+void note_fixed_dt_excess(const Simulation& sim, double dt, DtExcess& excess) {
+  StableDtTerms terms = sim.stable_dt_terms();
+  double bound = terms.min();
+  if (!(dt > bound) || dt / bound <= excess.ratio) return;
+  bool first = excess.message.empty();
+  excess.ratio = dt / bound;
+  std::ostringstream os;
+  os << "time.dt = " << dt << " is " << std::setprecision(3) << excess.ratio << " times the eq. (29) bound "
+     << bound << " (its " << terms.limiting() << " term) at t = " << sim.time();
+  excess.message = os.str();
+  if (first) std::cerr << "warning: " << excess.message << "; the run may blow up\n";
 }
 
 }  // namespace
@@ -55,6 +76,7 @@ RunSummary run_simulation(Simulation& sim, const RunOptions& opt) {
   VelocityField saved_vel = sim.velocity();
   CellField saved_p = sim.pressure();
   double saved_t = sim.time(), last_progress = -1.0;
+  DtExcess excess;
   bool wrote_last = true;
   while (sim.time() < sc.t_end - 1e-12 * std::max(1.0, std::fabs(sc.t_end))) {
     if (sc.max_steps > 0 && sim.steps() >= sc.max_steps) {
@@ -68,6 +90,7 @@ RunSummary run_simulation(Simulation& sim, const RunOptions& opt) {
     StepRecord rec;
     try {
       double dt = sim.next_dt();
+      if (sc.dt_fixed) note_fixed_dt_excess(sim, dt, excess);
       if (!(dt > 0) || !std::isfinite(dt)) {
         std::ostringstream os;
         os << "the time step is " << dt << " (a field may have become non-finite)";
@@ -78,10 +101,13 @@ RunSummary run_simulation(Simulation& sim, const RunOptions& opt) {
       }
     } catch (const std::runtime_error& e) {
       failure = e.what();
+    } catch (const std::exception& e) {  // a library's logic_error: still a failed step, not bad input
+      failure = std::string("internal error in the step: ") + e.what();
     }
     if (!failure.empty()) {
       std::ostringstream os;
       os << "step " << sim.steps() + (sim.time() == saved_t ? 1 : 0) << ", t = " << sim.time() << ": " << failure;
+      if (!excess.message.empty()) os << "; " << excess.message;
       sum.status = "blew_up";
       sum.reason = os.str();
       if (writer) writer->write_saved_snapshot(sim, saved_vel, saved_p, saved_t, sim.steps() - 1);

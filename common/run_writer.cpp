@@ -13,7 +13,7 @@ namespace {
 
 const std::vector<std::string>& series_names() {
   static const std::vector<std::string> names = [] {
-    std::vector<std::string> n{"t", "dt", "max_velocity", "kinetic_energy", "steady_residual",
+    std::vector<std::string> n{"t", "dt", "dt_stable", "max_velocity", "kinetic_energy", "steady_residual",
                                "viscous_iterations", "projection_iterations"};
     for (const char* p : phase_names) n.push_back(std::string("phase_") + p + "_s");
     return n;
@@ -31,7 +31,7 @@ RunWriter::RunWriter(const std::string& path, const Simulation& sim)
   if (sim.solid().present())
   {
     for (const char* n : {"solid_volume", "solid_volume_change", "solid_max_velocity_inside", "solid_max_stress",
-                          "solid_elastic_energy"})
+                          "solid_elastic_energy", "solid_max_displacement", "solid_max_stretch"})
       names_.push_back(n);
     for (const auto& n : sim.solid().extra_diagnostic_names()) names_.push_back("solid_" + n);
   }
@@ -111,7 +111,7 @@ void RunWriter::write_saved_snapshot(const Simulation& sim, const VelocityField&
 }
 
 void RunWriter::append(const StepRecord& r) {
-  std::vector<double> row{r.t, r.dt, r.max_velocity, r.kinetic_energy, r.steady_residual,
+  std::vector<double> row{r.t, r.dt, r.dt_stable, r.max_velocity, r.kinetic_energy, r.steady_residual,
                           static_cast<double>(r.viscous_iterations), static_cast<double>(r.projection_iterations)};
   row.insert(row.end(), r.phase_s.begin(), r.phase_s.end());
   row.insert(row.end(), r.region_volumes.begin(), r.region_volumes.end());

@@ -5,11 +5,11 @@
 ///   /            attributes: scene (resolved TOML), scene_file, version, coordinates,
 ///                solid_backend, status, stop_reason, steps, t_final, wall_s
 ///   /grid        x_nodes (nx+1), y_nodes (ny+1); attributes nx, ny, x0, x1, y0, y1
-///   /series      t, dt, max_velocity, kinetic_energy, steady_residual,
+///   /series      t, dt, dt_stable (eq. 29, +inf if no term applies), max_velocity, kinetic_energy, steady_residual,
 ///                viscous_iterations, projection_iterations, phase_<name>_s,
 ///                volume_<fluid> (each fluid after the first), and with a solid
 ///                solid_volume, solid_volume_change, solid_max_velocity_inside, solid_max_stress,
-///                solid_elastic_energy
+///                solid_elastic_energy, solid_max_displacement, solid_max_stretch
 ///                and solid_<name> for each of the back-end's extra diagnostics
 /// The XDMF sidecar shows the grid fields and, for a Lagrangian back-end, its meshes
 /// (SolidModel::snapshot_meshes) at each snapshot time.

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 #include <toml++/toml.h>
@@ -278,6 +279,26 @@ SideCondition read_side(Section s) {
   return c;
 }
 
+/// The density of the fluid at the deepest grid point of `region` at t = 0: the last fluid
+/// whose region holds it, else the background.
+double fluid_density_inside(const Scene& sc, const Shape& region) {
+  const Grid& g = sc.grid;
+  double deepest = std::numeric_limits<double>::infinity(), x = 0, y = 0;
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) {
+      double d = region.distance(g.x_cell(i), g.y_cell(j));
+      if (d < deepest) {
+        deepest = d;
+        x = g.x_cell(i);
+        y = g.y_cell(j);
+      }
+    }
+  double rho = sc.fluids.front().density;
+  for (size_t k = 1; k < sc.fluids.size(); ++k)
+    if (sc.fluids[k].region && sc.fluids[k].region->distance(x, y) < 0) rho = sc.fluids[k].density;
+  return rho;
+}
+
 Scene read(const toml::table& root, const std::string& file) {
   Scene sc;
   sc.file = file;
@@ -390,6 +411,7 @@ Scene read(const toml::table& root, const std::string& file) {
   sc.zfm.remesh = solid.boolean("remesh", true);
   sc.zfm.remesh_quality = solid.number("remesh_quality", 0.1);
   if (!(sc.zfm.remesh_quality > 0 && sc.zfm.remesh_quality < 1)) solid.fail("remesh_quality", "must be in (0, 1)");
+  sc.zfm.velocity_extension = solid.choice("velocity_extension", {"interface", "core"}, "interface");
   for (Section& b : solid.table_array("bodies", sc.solid_backend != "none")) {
     SolidBodySpec body;
     body.name = b.string("name", "solid" + std::to_string(sc.solid_bodies.size()));
@@ -401,6 +423,7 @@ Scene read(const toml::table& root, const std::string& file) {
     if (body.reference_refinement < 1) b.fail("reference_refinement", "must be >= 1");
     body.band_cells = static_cast<int>(b.integer("band_cells", 20));
     if (body.band_cells < 2) b.fail("band_cells", "must be >= 2");
+    body.density = fluid_density_inside(sc, *body.region);
     b.finish();
     sc.solid_bodies.push_back(std::move(body));
   }

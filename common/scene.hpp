@@ -43,6 +43,10 @@ struct SolidBodySpec {
   std::string name;
   ShapePtr region;              ///< resting shape, signed distance (negative inside)
   double shear_modulus = 0.0;   ///< mu_s of the neo-Hookean law sigma = mu_s (A A^T - I)
+  /// rho_s, for the elastic term of eq. (29): the solid is density-matched (the paper's
+  /// model: the momentum equation sees the fluids' rho), so by default the density of the
+  /// fluid at the body's deepest point at t = 0
+  double density = 1.0;
   int reference_refinement = 4; ///< SLS: phi0_s spacing = fluid spacing / this
   int band_cells = 20;          ///< SLS: extension band outside the solid, in cells
 };
@@ -103,6 +107,11 @@ struct Scene {
     bool volume_correction = true;  ///< minimize ||det A - 1||_2 after each advance
     bool remesh = true;             ///< re-mesh when quality falls below remesh_quality
     double remesh_quality = 0.1;    ///< 4 sqrt(3) area / sum of squared edges (1: equilateral)
+    /// Where the boundary nodes' velocity is extrapolated from (linearly along the normal):
+    /// "interface", the cells inside the solid (phi_s < 0), or "core", the cells where
+    /// chi = 1 (phi_s < -eps), past the smeared mixture zone; zfm_solid.hpp has the
+    /// measured trade-off
+    std::string velocity_extension = "interface";
   } zfm;
   std::vector<ReferenceProfile> references;
 };

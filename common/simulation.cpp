@@ -27,6 +27,30 @@ BodyForces make_forces(const Scene& sc) {
 
 double StableDtTerms::min() const { return std::min({advection, interfaces, capillary, body_force, solid}); }
 
+std::string StableDtTerms::limiting() const {
+  const std::pair<const char*, double> terms[] = {
+      {"advection", advection}, {"interfaces", interfaces}, {"capillary", capillary}, {"body_force", body_force}, {"solid", solid}};
+  const char* name = "none";
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& [n, v] : terms)
+    if (v < best) {
+      best = v;
+      name = n;
+    }
+  return name;
+}
+
+namespace {
+
+std::vector<double> solid_record(const SolidDiagnostics& d) {
+  std::vector<double> r{d.volume,       d.volume_change,    d.max_velocity_inside, d.max_stress,
+                        d.elastic_energy, d.max_displacement, d.max_stretch};
+  r.insert(r.end(), d.extra.begin(), d.extra.end());
+  return r;
+}
+
+}  // namespace
+
 Simulation::Simulation(const Scene& scene, std::unique_ptr<SolidModel> solid)
     : scene_(scene),
       grid_(scene.grid),
@@ -135,13 +159,20 @@ const Vector& Simulation::wall_term(double dt, double theta) {
   return wall_term_;
 }
 
-void Simulation::compute_forces(double t, VelocityField& accel) const {
+void Simulation::compute_forces(double t, VelocityField& accel, PhaseTimes* times) const {
   accel.u.fill(0.0);
   accel.v.fill(0.0);
-  for (const auto& f : forces_) f->add(grid_, t, accel);
-  fluid_->add_surface_tension(rho_, accel);
-  FluidState state{grid_, vel_, p_, rho_, t_};
-  solid_->add_coupling_force(state, accel);
+  PhaseTimes unused{};
+  PhaseTimes& slots = times ? *times : unused;
+  if (!forces_.empty() || fluid_->has_interfaces()) {
+    ScopedPhase timer(slots, Phase::forces);
+    for (const auto& f : forces_) f->add(grid_, t, accel);
+    fluid_->add_surface_tension(rho_, accel);
+  }
+  if (solid_->present()) {
+    ScopedPhase timer(slots, Phase::coupling);
+    solid_->add_coupling_force(FluidState{grid_, vel_, p_, rho_, t_}, accel);
+  }
 }
 
 void Simulation::project(Vector& U, double dt, bool update_pressure, double rotational) {
@@ -169,7 +200,7 @@ void Simulation::set_prescribed_faces(double t) {
 
 StepRecord Simulation::step_prescribed(double dt) {
   StepRecord rec;
-  {
+  if (fluid_->has_interfaces()) {
     ScopedPhase timer(rec.phase_s, Phase::interfaces);
     const auto& f = *scene_.prescribed_velocity;
     const bool steady = !f[0].uses_time() && !f[1].uses_time();
@@ -190,10 +221,11 @@ StepRecord Simulation::step_prescribed(double dt) {
       vc = prescribed_cells_[1];
     };
     fluid_->advance(velocity_at, t_, dt);
-    if (solid_->present()) {  // the solid moves with the midpoint velocity
-      set_prescribed_faces(t_ + 0.5 * dt);
-      solid_->advance(FluidState{grid_, vel_, p_, rho_, t_}, dt);
-    }
+  }
+  if (solid_->present()) {  // the solid moves with the midpoint velocity
+    ScopedPhase timer(rec.phase_s, Phase::solid);
+    set_prescribed_faces(t_ + 0.5 * dt);
+    solid_->advance(FluidState{grid_, vel_, p_, rho_, t_}, dt);
   }
   t_ += dt;
   ++steps_;
@@ -205,37 +237,38 @@ StepRecord Simulation::step_prescribed(double dt) {
     rec.max_velocity = std::max(vel_.u.max_abs(), vel_.v.max_abs());
     rec.kinetic_energy = kinetic_energy();
     rec.region_volumes = fluid_->region_volumes();
-    if (solid_->present()) {
-      SolidDiagnostics d = solid_->diagnostics(false);
-      rec.solid = {d.volume, d.volume_change, d.max_velocity_inside, d.max_stress, d.elastic_energy};
-      rec.solid.insert(rec.solid.end(), d.extra.begin(), d.extra.end());
-    }
+    if (solid_->present()) rec.solid = solid_record(solid_->diagnostics(false));
   }
   return rec;
 }
 
 StepRecord Simulation::step(double dt) {
-  if (prescribed()) return step_prescribed(dt);
+  const double dt_stable = stable_dt_terms().min();
+  if (prescribed()) {
+    StepRecord rec = step_prescribed(dt);
+    rec.dt_stable = dt_stable;
+    return rec;
+  }
   StepRecord rec;
+  rec.dt_stable = dt_stable;
   const VelocityLayout& layout = ops_.layout();
   FluidState state{grid_, vel_, p_, rho_, t_};
-  {
-    ScopedPhase timer(rec.phase_s, Phase::forces);
-    compute_forces(t_ + 0.5 * dt, accel_);
-  }
-  {
+  compute_forces(t_ + 0.5 * dt, accel_, &rec.phase_s);
+  if (fluid_->has_interfaces()) {  // with u^n over the whole step (METHOD.md sub-step 3)
     ScopedPhase timer(rec.phase_s, Phase::interfaces);
-    if (fluid_->has_interfaces())  // with u^n over the whole step (METHOD.md sub-step 3)
-      fluid_->advance([&](double, CellField& uc, CellField& vc) { cell_velocity(grid_, vel_, uc, vc); }, t_, dt);
+    fluid_->advance([&](double, CellField& uc, CellField& vc) { cell_velocity(grid_, vel_, uc, vc); }, t_, dt);
+  }
+  if (solid_->present()) {
+    ScopedPhase timer(rec.phase_s, Phase::solid);
     solid_->advance(state, dt);
   }
-  {
+  if (fluid_->properties_change()) {
     ScopedPhase timer(rec.phase_s, Phase::properties);
-    if (fluid_->properties_change()) update_properties();
+    update_properties();
   }
-  {
+  if (advection_->present()) {
     ScopedPhase timer(rec.phase_s, Phase::advection);
-    if (advection_->present()) {
+    {
       advection_->advective_term(vel_, n_now_);
       for (int j = 0; j < vel_.u.nj(); ++j)
         for (int i = 0; i < vel_.u.ni(); ++i) {
@@ -304,11 +337,7 @@ StepRecord Simulation::step(double dt) {
     rec.max_velocity = std::max(vel_.u.max_abs(), vel_.v.max_abs());
     rec.kinetic_energy = 0.5 * rho_m_.dot(U.cwiseProduct(U));
     rec.region_volumes = fluid_->region_volumes();
-    if (solid_->present()) {
-      SolidDiagnostics d = solid_->diagnostics(false);
-      rec.solid = {d.volume, d.volume_change, d.max_velocity_inside, d.max_stress, d.elastic_energy};
-      rec.solid.insert(rec.solid.end(), d.extra.begin(), d.extra.end());
-    }
+    if (solid_->present()) rec.solid = solid_record(solid_->diagnostics(false));
   }
   return rec;
 }

@@ -38,11 +38,13 @@ namespace fsiv {
 
 struct StepRecord {
   double t = 0, dt = 0;
+  double dt_stable = 0;  ///< the eq. (29) bound (without the cfl factor) at the step's start; +inf if none applies
   double max_velocity = 0, kinetic_energy = 0, steady_residual = 0;
   int viscous_iterations = 0, projection_iterations = 0;
   PhaseTimes phase_s{};
   std::vector<double> region_volumes;  ///< one per fluid after the first
-  /// volume, volume_change, max_velocity_inside, max_stress, elastic_energy, then the back-end's extra
+  /// volume, volume_change, max_velocity_inside, max_stress, elastic_energy, max_displacement,
+  /// max_stretch, then the back-end's extra
   /// figures (SolidModel::extra_diagnostic_names), when a solid is present
   std::vector<double> solid;
 };
@@ -55,6 +57,8 @@ struct StableDtTerms {
   double body_force;  ///< sqrt(2 dx / |F|max)
   double solid;       ///< the back-end's elastic term
   double min() const;
+  /// The name of the smallest term ("advection", ..., "solid"); "none" when all are +inf.
+  std::string limiting() const;
 };
 
 class Simulation {
@@ -100,7 +104,8 @@ class Simulation {
   StepRecord step_prescribed(double dt);
   void set_prescribed_faces(double t);
   /// F at time t: body forces and the solid's coupling force (the forces phase).
-  void compute_forces(double t, VelocityField& accel) const;
+  /// Zeroes `accel` and adds each present force, timing it into `times` when given.
+  void compute_forces(double t, VelocityField& accel, PhaseTimes* times = nullptr) const;
   void project(Vector& U, double dt, bool update_pressure, double rotational);
   const Vector& wall_term(double dt, double theta);
 

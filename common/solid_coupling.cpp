@@ -83,4 +83,10 @@ double stress_norm(const CellStress& s, int i, int j) {
                    s.tt(i, j) * s.tt(i, j));
 }
 
+double principal_stretch(double b11, double b12, double b22, double btt) {
+  double mean = 0.5 * (b11 + b22), half = 0.5 * (b11 - b22);
+  double lambda = mean + std::sqrt(half * half + b12 * b12);
+  return std::sqrt(std::max(lambda, btt));
+}
+
 }  // namespace fsiv

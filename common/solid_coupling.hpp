@@ -45,4 +45,9 @@ double max_speed_inside(const Grid& grid, const CellField& uc, const CellField& 
 /// Frobenius norm of the stress at one cell, the hoop component included.
 double stress_norm(const CellStress& s, int i, int j);
 
+/// Largest principal stretch from the left Cauchy-Green tensor B = A A^T: the square root
+/// of the larger eigenvalue of the in-plane part (b11, b12, b22) or of the hoop part btt
+/// (1 when planar), whichever is larger.
+double principal_stretch(double b11, double b12, double b22, double btt = 1.0);
+
 }  // namespace fsiv

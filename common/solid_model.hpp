@@ -39,6 +39,10 @@ struct SolidDiagnostics {
   /// (mu_s / 2) integral of (tr(A A^T) - d) over the solid: d = 2 planar (per unit
   /// depth); axisymmetric, d = 3 with the hoop stretch, over the volume of revolution
   double elastic_energy = 0.0;
+  double max_displacement = 0.0;  ///< max |x - X| over the solid (length units)
+  /// max principal stretch, sqrt of the largest eigenvalue of A A^T (hoop stretch r/R
+  /// included when axisymmetric); 1 at rest
+  double max_stretch = 1.0;
   std::vector<Polyline> interface;
   /// Back-end specific figures, in the order of SolidModel::extra_diagnostic_names().
   std::vector<double> extra;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -39,14 +40,19 @@ std::string slug(const std::string& name) {
   return s;
 }
 
-double run_metric(const std::string& metric, const RunOutcome& o, const std::string& path) {
-  RunFacts f = read_run_facts(path);
-  if (metric == "completed") return f.status == "completed" && o.exit_code != exit_blew_up ? 1.0 : 0.0;
+double run_metric(const std::string& metric, const RunOutcome& o, const RunFacts& f) {
+  const bool blew_up = f.status == "blew_up" || o.exit_code == exit_blew_up;
+  if (metric == "completed") return f.status == "completed" && !blew_up ? 1.0 : 0.0;
+  if (metric == "blew_up") return blew_up ? 1.0 : 0.0;
   if (metric == "volume_change") return std::fabs(f.volume_change_final);
   if (metric == "max_volume_change") return f.volume_change_max;
   if (metric == "max_velocity_inside") return f.max_velocity_inside_final;
+  if (metric == "max_velocity") return f.max_velocity;
+  if (metric == "max_displacement") return f.max_displacement;
+  if (metric == "max_stretch") return f.max_stretch;
+  if (metric == "dt_over_stable") return f.dt_over_stable;
   if (metric == "wall_s") return f.wall_s;
-  RunFile r(path);  // max_stress
+  RunFile r(f.path);  // max_stress
   double m = 0;
   if (r.has_series("solid_max_stress"))
     for (double v : r.series("solid_max_stress")) m = std::max(m, v);
@@ -95,9 +101,17 @@ GateResult evaluate(const Gate& g, const std::string& dir, int jobs) {
     res.message = "the run exited with " + std::to_string(o.exit_code) + ": " + o.log;
     return res;
   }
-  res.value = run_metric(g.metric, o, req.out);
-  res.message = o.exit_code == exit_blew_up ? "the run blew up: " + o.log : "";
+  RunFacts f = read_run_facts(req.out);
+  res.value = run_metric(g.metric, o, f);
+  // What a stability case reports: completed or stopped (time and reason), and the step.
+  res.message = fmt::format("{} at t = {:.4g} after {:.0f} steps, dt up to {:.3g} of the eq. (29) bound; {}", f.status,
+                            f.t_final, f.steps, f.dt_over_stable, f.reason);
   return res;
+}
+
+std::string bound_text(const Gate& g) {
+  if (g.max && g.min) return fmt::format("in [{:.4g}, {:.4g}]", *g.min, *g.max);
+  return g.max ? fmt::format("<= {:.4g}", *g.max) : fmt::format(">= {:.4g}", *g.min);
 }
 
 std::string xml_escape(const std::string& s) {
@@ -124,7 +138,9 @@ int gate(const GateArgs& a) {
   std::vector<GateResult> results;
   int failures = 0;
   if (!a.json) std::cout << fmt::format("{:<48} {:>12} {:>14} {:>6} {:>8}\n", "gate", "value", "bound", "", "time_s");
+  std::map<std::string, size_t> by_name;
   for (const Gate& g : gates) {
+    by_name[g.name] = results.size();
     auto start = std::chrono::steady_clock::now();
     GateResult r;
     try {
@@ -133,12 +149,22 @@ int gate(const GateArgs& a) {
       r.message = e.what();
     }
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    r.passed = r.value && std::isfinite(*r.value) && (g.max ? *r.value <= *g.max : *r.value >= *g.min);
+    if (!g.divide_by.empty() && r.value) {
+      const GateResult& base = results[by_name.at(g.divide_by)];
+      if (base.value && *base.value != 0) {
+        r.message = fmt::format("{:.4g} / {:.4g} ('{}'); {}", *r.value, *base.value, g.divide_by, r.message);
+        r.value = *r.value / *base.value;
+      } else {
+        r.message = "'" + g.divide_by + "' has no nonzero value to divide by; " + r.message;
+        r.value.reset();
+      }
+    }
+    r.passed = r.value && std::isfinite(*r.value) && (!g.max || *r.value <= *g.max) && (!g.min || *r.value >= *g.min);
     if (!r.passed) ++failures;
     if (!a.json)
       std::cout << fmt::format("{:<48} {:>12} {:>14} {:>6} {:>8.1f}{}\n", g.name,
                                r.value ? fmt::format("{:.4g}", *r.value) : "-",
-                               g.max ? fmt::format("<= {:.4g}", *g.max) : fmt::format(">= {:.4g}", *g.min),
+                               bound_text(g),
                                r.passed ? "pass" : "FAIL", r.seconds, r.message.empty() ? "" : "  " + r.message);
     results.push_back(r);
   }
@@ -170,9 +196,7 @@ int gate(const GateArgs& a) {
         x << "/>\n";
         continue;
       }
-      std::string what = r.value ? fmt::format("{} = {:.6g}, bound {} {:.6g}", g.metric, *r.value, g.max ? "<=" : ">=",
-                                               g.max ? *g.max : *g.min)
-                                 : "not evaluated";
+      std::string what = r.value ? fmt::format("{} = {:.6g}, bound {}", g.metric, *r.value, bound_text(g)) : "not evaluated";
       x << ">\n   <failure message=\"" << xml_escape(what) << "\">" << xml_escape(r.message) << "</failure>\n  </testcase>\n";
     }
     x << " </testsuite>\n</testsuites>\n";

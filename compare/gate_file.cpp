@@ -11,8 +11,9 @@
 namespace fsiv {
 
 const std::vector<std::string>& run_metrics() {
-  static const std::vector<std::string> m{"completed", "volume_change", "max_volume_change", "max_velocity_inside",
-                                          "max_stress", "wall_s"};
+  static const std::vector<std::string> m{"completed",        "blew_up",         "volume_change",  "max_volume_change",
+                                          "max_velocity_inside", "max_velocity", "max_stress",     "max_displacement",
+                                          "max_stretch",      "dt_over_stable",  "wall_s"};
   return m;
 }
 const std::vector<std::string>& pair_metrics() {
@@ -83,7 +84,7 @@ std::vector<Gate> read_gate_file(const std::string& path) {
       return *n->value<double>();
     };
     static const std::set<std::string> known{"name", "scene", "backend", "set", "metric", "max",
-                                             "min", "ladder", "line", "norm", "time"};
+                                             "min", "ladder", "line", "norm", "time", "divide_by"};
     for (const auto& [k, v] : *t)
       if (!known.count(std::string(k.str()))) fail(std::string(k.str()), "unknown key");
     g.name = string("name", true);
@@ -101,7 +102,12 @@ std::vector<Gate> read_gate_file(const std::string& path) {
     }
     g.max = number("max");
     g.min = number("min");
-    if (g.max.has_value() == g.min.has_value()) fail(g.max ? "min" : "max", "give exactly one bound: max or min");
+    if (!g.max && !g.min) fail("max", "give a bound: max, min or both");
+    if (g.max && g.min && *g.min > *g.max) fail("min", "is above max");
+    g.divide_by = string("divide_by", false);
+    if (!g.divide_by.empty() && !names.count(g.divide_by))
+      fail("divide_by", "'" + g.divide_by + "' is not the name of an earlier gate");
+    if (!g.divide_by.empty() && g.divide_by == g.name) fail("divide_by", "a gate cannot divide by itself");
     if (const toml::node* l = t->get("ladder")) {
       const toml::array* a = l->as_array();
       if (!a) fail("ladder", "must be an array of cell counts");

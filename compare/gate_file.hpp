@@ -10,11 +10,14 @@
 ///   backend = "sls"          # sls | zfm | none: one run;  pair: sls and zfm
 ///   set     = ["grid.ny=32", "grid.nx=4"]              # overrides (optional)
 ///   metric  = "max_volume_change"
-///   max     = 1e-3           # or min = ...
+///   max     = 1e-3           # and/or min = ...
+///   divide_by = "an earlier gate's name"   # optional: the value is this gate's metric
+///                            # over that gate's value (a scaling check, e.g. a ratio)
 ///
-/// Metrics of one run: completed (1 or 0), volume_change (|dV/V| at the end),
-/// max_volume_change, max_velocity_inside (at the end), max_stress (over the run),
-/// wall_s. Of a pair: interface_hausdorff_dx, interface_mean_dx (max over the common
+/// Metrics of one run: completed (1 or 0), blew_up (1 if it stopped with exit 3),
+/// volume_change (|dV/V| at the end), max_volume_change, max_velocity_inside (at the end),
+/// max_velocity, max_stress, max_displacement, max_stretch (maxima over the run),
+/// dt_over_stable (the largest dt / eq. (29) bound over the steps), wall_s. Of a pair: interface_hausdorff_dx, interface_mean_dx (max over the common
 /// snapshots), velocity_linf (max over them of the domain L-inf of |u_sls - u_zfm|).
 /// Of a ladder (with `ladder = [16, 32, 64]`, `line = "x=0.5"`, optional `norm` (l2) and
 /// `time`): order (least squares, against the finest run), error (the finest
@@ -28,7 +31,8 @@ namespace fsiv {
 struct Gate {
   std::string name, scene, backend, metric;
   std::vector<std::string> sets;
-  std::optional<double> max, min;
+  std::optional<double> max, min;  ///< at least one
+  std::string divide_by;           ///< "" or the name of an earlier gate
   std::vector<int> ladder;  ///< empty: not a ladder gate
   std::string line, norm = "l2";
   double time = 0;

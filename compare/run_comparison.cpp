@@ -1,8 +1,10 @@
 #include "run_comparison.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
+#include "phase_timer.hpp"
 #include "run_file.hpp"
 
 namespace fsiv {
@@ -14,6 +16,13 @@ CellField cell_field(const Grid& g, const std::vector<double>& values) {
   for (int j = 0; j < g.ny; ++j)
     for (int i = 0; i < g.nx; ++i) f(i, j) = values.at(k++);
   return f;
+}
+
+double max_or_zero(const RunFile& r, const std::string& name) {
+  double m = 0;
+  if (r.has_series(name))
+    for (double v : r.series(name)) m = std::max(m, v);
+  return m;
 }
 
 double last_or_zero(const RunFile& r, const std::string& name) {
@@ -42,7 +51,15 @@ RunFacts read_run_facts(const std::string& path) {
     f.elastic_energy_final = last_or_zero(r, "solid_elastic_energy");
   }
   f.kinetic_energy_final = last_or_zero(r, "kinetic_energy");
-  for (const char* p : {"forces", "interfaces", "properties", "advection", "viscous", "projection", "diagnostics"}) {
+  f.max_velocity = max_or_zero(r, "max_velocity");
+  f.max_displacement = max_or_zero(r, "solid_max_displacement");
+  f.max_stretch = max_or_zero(r, "solid_max_stretch");
+  if (r.has_series("dt_stable")) {
+    auto dt = r.series("dt"), bound = r.series("dt_stable");
+    for (size_t k = 0; k < dt.size() && k < bound.size(); ++k)
+      if (std::isfinite(bound[k]) && bound[k] > 0) f.dt_over_stable = std::max(f.dt_over_stable, dt[k] / bound[k]);
+  }
+  for (const char* p : phase_names) {
     double total = 0;
     std::string name = std::string("phase_") + p + "_s";
     if (r.has_series(name))

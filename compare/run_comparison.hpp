@@ -13,7 +13,9 @@
 ///               (weights: the spacing along the line).
 /// Per run: status, steps, wall time, solid volume change (final and max |.|), max |u|
 /// inside the solid at the end, kinetic and elastic energy at the end (their histories
-/// are the series kinetic_energy and solid_elastic_energy), and per-phase time totals.
+/// are the series kinetic_energy and solid_elastic_energy), maxima over the run of |u|,
+/// the solid's displacement and stretch, the largest dt against the eq. (29) bound, and
+/// per-phase time totals.
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,6 +29,10 @@ struct RunFacts {
   double steps = 0, wall_s = 0, t_final = 0;
   double volume_change_final = 0, volume_change_max = 0, max_velocity_inside_final = 0;
   double kinetic_energy_final = 0, elastic_energy_final = 0;
+  /// maxima over the run: |u| in the domain, the solid's displacement and principal stretch
+  double max_velocity = 0, max_displacement = 0, max_stretch = 0;
+  /// max over the steps of dt / dt_stable (eq. 29, without the cfl factor); 0 if no term applied
+  double dt_over_stable = 0;
   std::vector<std::pair<std::string, double>> phase_s;  ///< totals per phase
 };
 RunFacts read_run_facts(const std::string& path);

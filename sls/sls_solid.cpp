@@ -12,7 +12,7 @@ namespace fsiv {
 
 SlsSolid::SlsSolid(const Scene& scene)
     : grid_(scene.grid), bc_(scene.grid, scene.boundary), tools_(grid_, bc_), eps_(scene.interface_half_width),
-      rho_s_(scene.fluids.front().density), split_coupling_(scene.solid_coupling == "split") {
+      split_coupling_(scene.solid_coupling == "split") {
   if (split_coupling_ && grid_.axisymmetric())
     throw SceneError(scene.file, 0, "solid.coupling", "the split form is planar only; use \"conservative\"");
   for (const SolidBodySpec& spec : scene.solid_bodies) {
@@ -63,7 +63,7 @@ void SlsSolid::update_signed_distance(Body& b) const {
 
 double SlsSolid::max_stable_dt() const {
   double dt = std::numeric_limits<double>::infinity();
-  for (const Body& b : bodies_) dt = std::min(dt, grid_.min_spacing() / 3.0 * std::sqrt(rho_s_ / b.spec.shear_modulus));
+  for (const Body& b : bodies_) dt = std::min(dt, grid_.min_spacing() / 3.0 * std::sqrt(b.spec.density / b.spec.shear_modulus));
   return dt;
 }
 
@@ -175,6 +175,11 @@ SolidDiagnostics SlsSolid::diagnostics(bool with_interface) const {
                           (grid_.axisymmetric() ? 2 * M_PI : 1.0);
       if (b.phi_s(i, j) >= 0) return;
       d.max_stress = std::max(d.max_stress, stress_norm(s, i, j));
+      d.max_displacement = std::max(d.max_displacement, std::hypot(b.xi_x(i, j), b.xi_y(i, j)));
+      // B = A A^T = I + sigma / mu_s
+      const double mu = b.spec.shear_modulus;
+      d.max_stretch = std::max(d.max_stretch, principal_stretch(1 + s.xx(i, j) / mu, s.xy(i, j) / mu,
+                                                                1 + s.yy(i, j) / mu, 1 + s.tt(i, j) / mu));
     });
     if (!with_interface) continue;
     auto lines = zero_contours(grid_, b.phi_s);

@@ -72,7 +72,7 @@ class SlsSolid final : public SolidModel {
   Grid grid_;
   BoundaryConditions bc_;
   LevelSetTools tools_;
-  double eps_, rho_s_;
+  double eps_;
   double max_velocity_inside_ = 0.0;
   bool split_coupling_ = false;
   std::vector<Body> bodies_;

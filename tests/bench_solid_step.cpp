@@ -5,8 +5,8 @@
 //   build/tests/bench_solid_step
 //   build/tests/bench_solid_step --benchmark_filter='/101'
 //
-// Each row reports the step's phase split (ms per step: "interfaces" is the solid's
-// advance, "forces" includes its coupling force) and, for ZFM, its own split: node
+// Each row reports the step's phase split (ms per step: "solid" is the solid's advance,
+// "coupling" its force on the fluid) and, for ZFM, its own split: node
 // velocity interpolation, volume correction, quality check, FE stress, ZZ recovery,
 // transfer to the grid (signed distance and stress at the cells). All rows step with
 // dt = 1.4 / n, just under the eq. (29) elastic bound. The SLS share of the

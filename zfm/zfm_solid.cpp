@@ -37,7 +37,7 @@ double segment_distance(const Point2& p, const Point2& a, const Point2& b) {
 
 ZfmSolid::ZfmSolid(const Scene& scene)
     : grid_(scene.grid), bc_(scene.grid, scene.boundary), tools_(grid_, bc_), eps_(scene.interface_half_width),
-      rho_s_(scene.fluids.front().density), h_(scene.zfm.mesh_size * scene.grid.min_spacing()), settings_(scene.zfm),
+      h_(scene.zfm.mesh_size * scene.grid.min_spacing()), settings_(scene.zfm),
       split_coupling_(scene.solid_coupling == "split") {
   if (split_coupling_ && grid_.axisymmetric())
     throw SceneError(scene.file, 0, "solid.coupling", "the split form is planar only; use \"conservative\"");
@@ -57,7 +57,7 @@ ZfmSolid::ZfmSolid(const Scene& scene)
 
 double ZfmSolid::max_stable_dt() const {
   double dt = std::numeric_limits<double>::infinity();
-  for (const Body& b : bodies_) dt = std::min(dt, grid_.min_spacing() / 3.0 * std::sqrt(rho_s_ / b.spec.shear_modulus));
+  for (const Body& b : bodies_) dt = std::min(dt, grid_.min_spacing() / 3.0 * std::sqrt(b.spec.density / b.spec.shear_modulus));
   return dt;
 }
 
@@ -276,13 +276,16 @@ void ZfmSolid::advance(const FluidState& state, double dt) {
     TriangleMesh& m = b.mesh;
     {
       Stopwatch sw(timings_.interpolation);
-      // The solid side's velocity, extended linearly across the interface: the velocity
-      // gradient jumps there (the solid carries part of the shear), and interpolating
-      // across that kink would shear the outermost layer of elements by O(1).
-      CellField ue = uc, ve = vc;
-      const double band = 3 * std::max(grid_.dx, grid_.dy);
-      tools_.extend(b.phi_s, ue, band, 16, true);
-      tools_.extend(b.phi_s, ve, band, 16, true);
+      // The solid side's velocity, extended across the interface (solid.velocity_extension):
+      // the velocity gradient jumps there (the solid carries part of the shear), and
+      // interpolating across that kink would shear the outermost element layer by O(1).
+      CellField ue = uc, ve = vc, from = b.phi_s;
+      const double shift = settings_.velocity_extension == "core" ? eps_ : 0.0;
+      for_each_cell(grid_, [&](int i, int j) { from(i, j) += shift; });
+      const double band = 3 * std::max(grid_.dx, grid_.dy) + shift;
+      const int sweeps = 16 + static_cast<int>(std::ceil(2 * shift / grid_.min_spacing()));
+      tools_.extend(from, ue, band, sweeps, true);
+      tools_.extend(from, ve, band, sweeps, true);
       fill_velocity_ghosts(ue, ve);
       std::vector<Point2> velocity(m.nodes());
       auto constrained = [&](size_t n, Point2 u) {
@@ -402,7 +405,13 @@ void ZfmSolid::remesh(Body& b) const {
     std::array<double, 3> l;
     return locate(c, l).second >= -1e-9;
   };
-  TriangleMesh m = mesh_loops(loops, inside, h_, settings_.min_angle);
+  TriangleMesh m;
+  try {
+    m = mesh_loops(loops, inside, h_, settings_.min_angle);
+  } catch (const std::exception& e) {  // CGAL's precondition failures are logic_errors
+    throw std::runtime_error("ZFM: re-meshing body '" + b.spec.name +
+                             "' failed: its current boundary is not a simple polygon (CGAL: " + e.what() + ")");
+  }
   if (m.elements() == 0) throw std::runtime_error("ZFM: re-meshing body '" + b.spec.name + "' gave no triangle");
   for (size_t n = 0; n < m.nodes(); ++n) {
     std::array<double, 3> l{};
@@ -431,9 +440,13 @@ SolidDiagnostics ZfmSolid::diagnostics(bool with_interface) const {
       const bool axi = grid_.axisymmetric();
       ElementStrain st = element_strain(b.mesh, e, axi);
       ElementGeometry eg = element_geometry(b.mesh, e, axi);
-      double tr = (st.A * st.A.transpose()).trace() + (axi ? st.hoop * st.hoop - 1 : 0.0) - 2;
+      const Eigen::Matrix2d B = st.A * st.A.transpose();
+      double tr = B.trace() + (axi ? st.hoop * st.hoop - 1 : 0.0) - 2;
+      d.max_stretch = std::max(d.max_stretch, principal_stretch(B(0, 0), B(0, 1), B(1, 1), st.hoop * st.hoop));
       d.elastic_energy += 0.5 * b.spec.shear_modulus * tr * eg.area * eg.rbar * (axi ? 2 * M_PI : 1.0);
     }
+    for (size_t n = 0; n < b.mesh.nodes(); ++n)
+      d.max_displacement = std::max(d.max_displacement, (b.mesh.x[n] - b.mesh.X[n]).norm());
     correction = std::max(correction, b.last_correction);
     error = std::max(error, b.last_volume_error);
     remeshes += b.remeshes;

@@ -8,7 +8,9 @@
 /// current node positions x and the reference ones X. A step:
 ///   interpolation      node velocity by bilinear interpolation of the cell-centred
 ///                      velocity (face averages) of the solid side, extended linearly
-///                      (Aslam 2004) over 3 cells outside: the velocity gradient jumps
+///                      (Aslam 2004) over 3 cells outside (solid.velocity_extension:
+///                      "interface" extends from phi_s < 0, "core" from phi_s < -eps,
+///                      past the smeared zone; measured below): the velocity gradient jumps
 ///                      at the interface, and interpolating across the kink would shear
 ///                      the outermost element layer by O(1) (the Couette sandwich's
 ///                      error at 64 cells fell from 0.31 % to 0.19 % of V). Bilinear is
@@ -37,6 +39,17 @@
 /// phi_s is the distance to the mesh's interface edges (boundary edges not on a domain
 /// side), exact within a band of 2 eps + 4 dx and clamped beyond it; it is negative at
 /// the cell centres that lie in a triangle. Periodic sides are handled by images.
+///
+/// solid.velocity_extension, measured (33^2 cavity wall stepped at 0.9 of eq. (29), t = 3;
+/// rigid rotation of a disk, one turn, max |sigma| / mu_s):
+///                      interface (default)        core
+///   wall mu_s = 2, 20  displacement 1.93e-2,      1.63e-2, 1.63e-3: ratio 9.97
+///                      3.13e-3 (ratio 6.2), creeping   (SLS: 1.48e-2, 1.48e-3)
+///   wall mu_s = 200    grows without bound        grows from t = 2 (x3.6 by t = 5)
+///                      (mesh_size 0.5: steady)    (mesh_size 0.5: steady, 1.56e-4)
+///   rotation 32/64/128 2.7e-2, 4.5e-3             1.1e-1, 2.6e-2, 6.0e-3
+/// A constant extension (as SLS extends its velocity) was tried: it lags the boundary
+/// nodes of a rotating disk by O(dx) (max |sigma| / mu_s = 11.6 at 64^2).
 #include <array>
 #include <functional>
 #include <vector>
@@ -111,7 +124,7 @@ class ZfmSolid final : public SolidModel {
   Grid grid_;
   BoundaryConditions bc_;
   LevelSetTools tools_;
-  double eps_, rho_s_, h_;
+  double eps_, h_;
   Scene::ZfmSettings settings_;
   bool split_coupling_;
   double max_velocity_inside_ = 0.0;
