@@ -78,6 +78,13 @@ double max_speed_inside(const Grid& grid, const CellField& uc, const CellField& 
   return floor;
 }
 
+double min_density_in_solid(const Grid& grid, const CellField& phi_s, double eps, const CellField& rho, double floor) {
+  for_each_cell(grid, [&](int i, int j) {
+    if (phi_s(i, j) < eps) floor = std::min(floor, rho(i, j));
+  });
+  return floor;
+}
+
 double stress_norm(const CellStress& s, int i, int j) {
   return std::sqrt(s.xx(i, j) * s.xx(i, j) + s.yy(i, j) * s.yy(i, j) + 2 * s.xy(i, j) * s.xy(i, j) +
                    s.tt(i, j) * s.tt(i, j));

@@ -42,6 +42,11 @@ void add_coupling(const Grid& grid, const BoundaryConditions& bc, const CellStre
 double max_speed_inside(const Grid& grid, const CellField& uc, const CellField& vc, const CellField& phi_s,
                         double floor);
 
+/// The smallest density where the coupling force acts (phi_s < eps, chi > 0), or `floor`
+/// if smaller: the elastic term of eq. (29), (dx / 3) sqrt(rho / mu_s), takes this rho, since
+/// a solid that reaches into a light fluid accelerates it by (1/rho) div(chi sigma).
+double min_density_in_solid(const Grid& grid, const CellField& phi_s, double eps, const CellField& rho, double floor);
+
 /// Frobenius norm of the stress at one cell, the hoop component included.
 double stress_norm(const CellStress& s, int i, int j);
 

@@ -29,6 +29,7 @@ struct GateArgs {
 
 struct GateResult {
   std::optional<double> value;  ///< none: the gate could not be evaluated
+  std::optional<double> raw;    ///< the metric before any divide_by
   std::string message;          ///< why it failed, or what was measured
   bool passed = false;
   double seconds = 0;
@@ -51,6 +52,10 @@ double run_metric(const std::string& metric, const RunOutcome& o, const RunFacts
   if (metric == "max_displacement") return f.max_displacement;
   if (metric == "max_stretch") return f.max_stretch;
   if (metric == "dt_over_stable") return f.dt_over_stable;
+  if (metric == "remeshes") {
+    RunFile r(f.path);
+    return r.has_series("solid_remeshes") && !r.series("solid_remeshes").empty() ? r.series("solid_remeshes").back() : 0.0;
+  }
   if (metric == "wall_s") return f.wall_s;
   RunFile r(f.path);  // max_stress
   double m = 0;
@@ -59,7 +64,10 @@ double run_metric(const std::string& metric, const RunOutcome& o, const RunFacts
   return m;
 }
 
-GateResult evaluate(const Gate& g, const std::string& dir, int jobs) {
+/// Single runs already made for this gate file: key (scene, back-end, overrides) -> (file, outcome).
+using RunCache = std::map<std::string, std::pair<std::string, RunOutcome>>;
+
+GateResult evaluate(const Gate& g, const std::string& dir, int jobs, RunCache& runs) {
   GateResult res;
   std::filesystem::create_directories(dir);
   if (!g.ladder.empty()) {
@@ -95,8 +103,19 @@ GateResult evaluate(const Gate& g, const std::string& dir, int jobs) {
     res.message = fmt::format("over {} common snapshots", c.times.size());
     return res;
   }
+  // Gates on the same scene, back-end and overrides share one run.
+  std::string key = g.scene + "|" + g.backend;
+  for (const std::string& s : g.sets) key += "|" + s;
+  auto done = runs.find(key);
   RunRequest req{g.scene, g.backend, dir + "/run.h5", g.sets};
-  RunOutcome o = run_requests({req}, 1).front();
+  RunOutcome o;
+  if (done != runs.end()) {
+    req.out = done->second.first;
+    o = done->second.second;
+  } else {
+    o = run_requests({req}, 1).front();
+    runs[key] = {req.out, o};
+  }
   if (o.exit_code == exit_bad_input || !std::filesystem::exists(req.out)) {
     res.message = "the run exited with " + std::to_string(o.exit_code) + ": " + o.log;
     return res;
@@ -139,21 +158,23 @@ int gate(const GateArgs& a) {
   int failures = 0;
   if (!a.json) std::cout << fmt::format("{:<48} {:>12} {:>14} {:>6} {:>8}\n", "gate", "value", "bound", "", "time_s");
   std::map<std::string, size_t> by_name;
+  RunCache runs;
   for (const Gate& g : gates) {
     by_name[g.name] = results.size();
     auto start = std::chrono::steady_clock::now();
     GateResult r;
     try {
-      r = evaluate(g, dir + "/" + slug(g.name), a.jobs);
+      r = evaluate(g, dir + "/" + slug(g.name), a.jobs, runs);
     } catch (const std::exception& e) {
       r.message = e.what();
     }
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    r.raw = r.value;
     if (!g.divide_by.empty() && r.value) {
       const GateResult& base = results[by_name.at(g.divide_by)];
-      if (base.value && *base.value != 0) {
-        r.message = fmt::format("{:.4g} / {:.4g} ('{}'); {}", *r.value, *base.value, g.divide_by, r.message);
-        r.value = *r.value / *base.value;
+      if (base.raw && *base.raw != 0) {
+        r.message = fmt::format("{:.4g} / {:.4g} ('{}'); {}", *r.value, *base.raw, g.divide_by, r.message);
+        r.value = *r.value / *base.raw;
       } else {
         r.message = "'" + g.divide_by + "' has no nonzero value to divide by; " + r.message;
         r.value.reset();

@@ -28,6 +28,7 @@ SlsSolid::SlsSolid(const Scene& scene)
             spec.region->distance(grid_.x0 + i * b.fine_dx, grid_.y0 + j * b.fine_dy);
     update_signed_distance(b);
     b.volume0 = tools_.enclosed_volume(b.phi_s, eps_);
+    b.rho_seen = spec.density;
     bodies_.push_back(std::move(b));
   }
 }
@@ -63,7 +64,8 @@ void SlsSolid::update_signed_distance(Body& b) const {
 
 double SlsSolid::max_stable_dt() const {
   double dt = std::numeric_limits<double>::infinity();
-  for (const Body& b : bodies_) dt = std::min(dt, grid_.min_spacing() / 3.0 * std::sqrt(b.spec.density / b.spec.shear_modulus));
+  for (size_t k = 0; k < bodies_.size(); ++k)
+    dt = std::min(dt, grid_.min_spacing() / 3.0 * std::sqrt(bodies_[k].rho_seen / bodies_[k].spec.shear_modulus));
   return dt;
 }
 
@@ -73,11 +75,15 @@ void SlsSolid::signed_distance(CellField& phi_s) const {
     for_each_cell(grid_, [&](int i, int j) { phi_s(i, j) = std::min(phi_s(i, j), b.phi_s(i, j)); });
 }
 
-void SlsSolid::fill_displacement_ghosts(CellField& xi) const {
+void SlsSolid::fill_displacement_ghosts(CellField& xi, int component) const {
   // A solid attached to a no-slip wall does not move there: xi = 0 on the wall, odd
-  // ghosts. Elsewhere the boundary rule for cells (zero gradient, or periodic).
+  // ghosts. On the axis the radial displacement is odd (xi_r = 0 there) and the axial
+  // one even. Elsewhere the boundary rule for cells (zero gradient, or periodic).
   bc_.fill_ghosts(xi);
   const int G = CellField::ghost;
+  if (component == 0 && bc_.side(Side::left).kind == BoundaryKind::axis)
+    for (int k = 1; k <= G; ++k)
+      for (int j = -G; j < grid_.ny + G; ++j) xi(-k, j) = -xi(k - 1, j);
   for (int k = 1; k <= G; ++k) {
     if (bc_.side(Side::left).kind == BoundaryKind::no_slip)
       for (int j = -G; j < grid_.ny + G; ++j) xi(-k, j) = -xi(k - 1, j);
@@ -95,8 +101,8 @@ CellStress SlsSolid::stress(size_t k) const {
   CellStress s(grid_);
   CellField &xx = s.xx, &yy = s.yy, &xy = s.xy, &tt = s.tt;
   CellField gx = b.xi_x, gy = b.xi_y;
-  fill_displacement_ghosts(gx);
-  fill_displacement_ghosts(gy);
+  fill_displacement_ghosts(gx, 0);
+  fill_displacement_ghosts(gy, 1);
   const double mu = b.spec.shear_modulus;
   for_each_cell(grid_, [&](int i, int j) {
     // A^-1 = dX/dx = I - grad xi (eq. 19)
@@ -126,8 +132,11 @@ void SlsSolid::set_displacement(size_t k, const std::function<std::array<double,
 }
 
 void SlsSolid::add_coupling_force(const FluidState& state, VelocityField& accel) const {
-  for (size_t k = 0; k < bodies_.size(); ++k)
-    add_coupling(grid_, bc_, stress(k), bodies_[k].phi_s, eps_, state.density, split_coupling_, accel);
+  for (size_t k = 0; k < bodies_.size(); ++k) {
+    const Body& b = bodies_[k];
+    add_coupling(grid_, bc_, stress(k), b.phi_s, eps_, state.density, split_coupling_, accel);
+    b.rho_seen = min_density_in_solid(grid_, b.phi_s, eps_, state.density, b.spec.density);
+  }
 }
 
 void SlsSolid::advance(const FluidState& state, double dt) {

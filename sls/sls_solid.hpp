@@ -64,10 +64,14 @@ class SlsSolid final : public SolidModel {
     int fine_nx = 0, fine_ny = 0;
     double fine_dx = 0, fine_dy = 0;
     double volume0 = 0;
+    /// the smallest density under the coupling force at the last add_coupling_force
+    /// (min_density_in_solid), for the elastic term of eq. (29)
+    mutable double rho_seen = 1.0;
   };
   double reference_distance(const Body& b, double X, double Y) const;
   void update_signed_distance(Body& b) const;
-  void fill_displacement_ghosts(CellField& xi) const;
+  /// Ghosts of the displacement component 0 (x or r) or 1 (y or z).
+  void fill_displacement_ghosts(CellField& xi, int component) const;
 
   Grid grid_;
   BoundaryConditions bc_;

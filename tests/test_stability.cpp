@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "cli.hpp"
+#include "couette_exact.hpp"
 #include "fluid_model.hpp"
 #include "run_driver.hpp"
 #include "run_file.hpp"
@@ -133,4 +134,91 @@ TEST_CASE("A fluid-only scene builds no solid and no level set, and its absent p
   CHECK_FALSE(run.has_series("solid_volume"));
   CHECK(run.snapshot_dataset(run.snapshot_at(-1), "solid_phi_s").empty());
   CHECK(run.series("phase_solid_s") == std::vector<double>(run.series("t").size(), 0.0));
+}
+
+/// The Couette sandwich with a solid layer `thick` of `cells` cells: max |u - u_exact|
+/// over the column at t = 4 and 4.8, relative to the solid's own signature there,
+/// max |u_exact - u_fluid| (u_fluid: the same column with G = 0, all fluid). 1 means the
+/// solid's effect is not resolved at all.
+double thin_layer_error(const std::string& backend, int cells, int thick) {
+  const double Ls = static_cast<double>(thick) / cells;
+  Scene sc = test::scene("couette_elastic_layer", {"grid.ny=" + std::to_string(cells), "grid.nx=4", "solid.backend=" + backend,
+                                                   "solid.bodies.0.region.point=[0.0, " + test::num(Ls) + "]"});
+  Simulation sim(sc, make_solid(sc));
+  test::CouetteSandwich exact, fluid;
+  exact.Ls = fluid.Ls = Ls;
+  exact.Lf = fluid.Lf = 1.0 - Ls;
+  fluid.G = 0.0;
+  double worst = 0;
+  for (double t_check : {4.0, 4.8}) {
+    while (sim.time() < t_check - 1e-12) sim.step(std::min(sim.next_dt(), t_check - sim.time()));
+    double err = 0, signature = 0;
+    for (int j = 0; j < sim.grid().ny; ++j) {
+      double y = sim.grid().y_cell(j), ue = exact.velocity(y, sim.time());
+      err = std::max(err, std::fabs(sim.velocity().u(0, j) - ue));
+      signature = std::max(signature, std::fabs(ue - fluid.velocity(y, sim.time())));
+    }
+    worst = std::max(worst, err / signature);
+  }
+  return worst;
+}
+
+TEST_CASE("Thin solids: the Couette sandwich with a layer 2, 4 and 8 cells thick", "[stability]") {
+  // 32 cells across. The interface is smeared over 2 eps = 3 cells, so a layer of 2 cells
+  // is all mixture zone: its error, relative to what the solid changes in the flow, is
+  // the largest, and falls as the layer thickens (measured: SLS 0.086, 0.049, 0.030;
+  // ZFM 0.169, 0.094, 0.045).
+  const int cells = 32;
+  for (const std::string backend : {"sls", "zfm"}) {
+    std::array<double, 3> e{};
+    int k = 0;
+    for (int thick : {2, 4, 8}) e[k++] = thin_layer_error(backend, cells, thick);
+    std::printf("thin layer %s, 32 cells: error / solid signature = %.3f (2 cells), %.3f (4), %.3f (8)\n",
+                backend.c_str(), e[0], e[1], e[2]);
+    INFO(backend);
+    CHECK(e[2] <= 0.1);  // 8 cells: the solid's effect within 10 %
+    CHECK(e[0] > e[1]);
+    CHECK(e[1] > e[2]);
+  }
+}
+
+TEST_CASE("Axisymmetric rigid translation along the axis: no stress and no volume drift, for either back-end",
+          "[stability]") {
+  // A sphere of radius 0.2 centred on the axis at z = 0.6, carried down at 0.1 for 2 time
+  // units (6.4 cells at 32^2): the hoop stretch r / R stays 1 and no stress may appear.
+  for (const std::string backend : {"sls", "zfm"}) {
+    Scene sc = test::scene("disk_rigid_rotation",
+                           {"domain.coordinates=axisymmetric", "boundary.left.type=axis", "solid.bodies.0.region.center=[0.0, 0.6]",
+                            "prescribed.u=\"0\"", "prescribed.v=\"-0.1\"", "grid.nx=32", "grid.ny=32", "time.end=2",
+                            "solid.backend=" + backend});
+    Simulation sim(sc, make_solid(sc));
+    double stress = 0, drift = 0;
+    while (sim.time() < sc.t_end - 1e-12) {
+      sim.step(sim.next_dt());
+      SolidDiagnostics d = sim.solid().diagnostics(false);
+      stress = std::max(stress, d.max_stress);
+      drift = std::max(drift, std::fabs(d.volume_change));
+    }
+    SolidDiagnostics d = sim.solid().diagnostics(false);
+    std::printf("axisymmetric translation %s, 32^2: max |sigma| / mu_s = %.3e, volume drift %.3e, displacement %.4f\n",
+                backend.c_str(), stress, drift, d.max_displacement);
+    INFO(backend);
+    CHECK(stress <= 1e-2);
+    CHECK(drift <= 1e-3);
+    CHECK(d.max_displacement == Approx(0.2).epsilon(0.02));
+  }
+}
+
+TEST_CASE("The droplet case without the sphere builds no solid", "[stability]") {
+  Scene sc = test::scene("droplet_pool_sphere", {"grid.nx=20", "grid.ny=50", "interface.half_width=8",
+                                                 "solid.backend=none", "time.end=0.5"});
+  Simulation sim(sc, make_solid(sc));
+  CHECK(sim.solid().name() == "none");
+  CHECK_FALSE(sim.solid().present());
+  CHECK(sim.fluid().has_interfaces());
+  StepRecord r = sim.step(sim.next_dt());
+  CHECK(r.solid.empty());
+  CHECK(r.phase_s[static_cast<int>(Phase::solid)] == 0.0);
+  CHECK(r.phase_s[static_cast<int>(Phase::coupling)] == 0.0);
+  CHECK(r.phase_s[static_cast<int>(Phase::interfaces)] > 0.0);
 }

@@ -67,11 +67,17 @@ std::string scratch_dir(const std::string& name) {
   return p.string();
 }
 
-std::array<double, 2> couette_errors(int cells, const std::string& backend) {
-  Scene sc = scene("couette_elastic_layer", {"grid.ny=" + std::to_string(cells), "grid.nx=" + std::to_string(cells / 8),
-                                             "solid.backend=" + backend});
+std::array<double, 2> couette_errors(int cells, const std::string& backend, double solid_thickness,
+                                     const std::vector<std::string>& extra) {
+  std::vector<std::string> set{"grid.ny=" + std::to_string(cells), "grid.nx=" + std::to_string(std::max(4, cells / 8)),
+                               "solid.backend=" + backend,
+                               "solid.bodies.0.region.point=[0.0, " + num(solid_thickness) + "]"};
+  set.insert(set.end(), extra.begin(), extra.end());
+  Scene sc = scene("couette_elastic_layer", set);
   Simulation sim(sc, make_solid(sc));
   CouetteSandwich exact;
+  exact.Ls = solid_thickness;
+  exact.Lf = 1.0 - solid_thickness;
   std::array<double, 2> err{0, 0};
   int k = 0;
   for (double t_check : {4.0, 4.8}) {

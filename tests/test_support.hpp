@@ -31,9 +31,11 @@ std::string num(double x);
 /// log(e_coarse / e_fine) / log(h_coarse / h_fine).
 double order(double e_coarse, double e_fine, double refinement = 2.0);
 
-/// Couette sandwich (data/scenes/couette_elastic_layer.toml) with `cells` across and the
-/// given solid back-end: max |u - u_exact| / V at t = 4 and t = 4.8.
-std::array<double, 2> couette_errors(int cells, const std::string& backend);
+/// Couette sandwich (data/scenes/couette_elastic_layer.toml) with `cells` across, the
+/// given solid back-end and solid layer 0 < y < solid_thickness (fluid above, to y = 1),
+/// plus scene overrides: max |u - u_exact| / V at t = 4 and t = 4.8.
+std::array<double, 2> couette_errors(int cells, const std::string& backend, double solid_thickness = 0.5,
+                                     const std::vector<std::string>& extra = {});
 
 /// A fresh empty folder under the test binary's folder.
 std::string scratch_dir(const std::string& name);

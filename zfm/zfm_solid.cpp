@@ -51,13 +51,15 @@ ZfmSolid::ZfmSolid(const Scene& scene)
     set_topology(b);
     refresh(b);
     b.volume0 = body_volume(b);
+    b.rho_seen = spec.density;
     bodies_.push_back(std::move(b));
   }
 }
 
 double ZfmSolid::max_stable_dt() const {
   double dt = std::numeric_limits<double>::infinity();
-  for (const Body& b : bodies_) dt = std::min(dt, grid_.min_spacing() / 3.0 * std::sqrt(b.spec.density / b.spec.shear_modulus));
+  for (size_t k = 0; k < bodies_.size(); ++k)
+    dt = std::min(dt, grid_.min_spacing() / 3.0 * std::sqrt(bodies_[k].rho_seen / bodies_[k].spec.shear_modulus));
   return dt;
 }
 
@@ -263,8 +265,10 @@ void ZfmSolid::signed_distance(CellField& phi_s) const {
 }
 
 void ZfmSolid::add_coupling_force(const FluidState& state, VelocityField& accel) const {
-  for (const Body& b : bodies_)
+  for (const Body& b : bodies_) {
     add_coupling(grid_, bc_, b.cell_stress, b.phi_s, eps_, state.density, split_coupling_, accel);
+    b.rho_seen = min_density_in_solid(grid_, b.phi_s, eps_, state.density, b.spec.density);
+  }
 }
 
 void ZfmSolid::advance(const FluidState& state, double dt) {
