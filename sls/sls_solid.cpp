@@ -51,8 +51,15 @@ double SlsSolid::reference_distance(const Body& b, double X, double Y) const {
   return (1 - a) * (1 - c) * at(i, j) + a * (1 - c) * at(i + 1, j) + (1 - a) * c * at(i, j + 1) + a * c * at(i + 1, j + 1);
 }
 
-void SlsSolid::update_signed_distance(Body& b) const {
+void SlsSolid::update_signed_distance(Body& b, bool keep_far) const {
+  // Far out in the band (beyond half of it) the map is advected and extended only
+  // approximately (the extension has not converged there and the reset past the band is a
+  // jump): a fold there mapped cells back into the reference shape, a spurious solid
+  // island (the droplet case blew up so at t = 11.7 us, dx = 0.8 um). There phi_s keeps
+  // its last value, a distance the re-initialization below corrects.
+  const double far = 0.5 * b.spec.band_cells * grid_.min_spacing();
   for_each_cell(grid_, [&](int i, int j) {
+    if (keep_far && b.phi_s(i, j) > far) return;
     double X = grid_.x_cell(i) - b.xi_x(i, j), Y = grid_.y_cell(j) - b.xi_y(i, j);
     if (!std::isfinite(X) || !std::isfinite(Y))
       throw std::runtime_error("SLS: the reference map of body '" + b.spec.name + "' is not finite at cell (" +
@@ -164,7 +171,7 @@ void SlsSolid::advance(const FluidState& state, double dt) {
     for_each_cell(grid_, [&](int i, int j) {
       if (b.phi_s(i, j) >= band) b.xi_x(i, j) = b.xi_y(i, j) = 0.0;
     });
-    update_signed_distance(b);
+    update_signed_distance(b, true);
   }
 }
 

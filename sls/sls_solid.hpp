@@ -69,7 +69,8 @@ class SlsSolid final : public SolidModel {
     mutable double rho_seen = 1.0;
   };
   double reference_distance(const Body& b, double X, double Y) const;
-  void update_signed_distance(Body& b) const;
+  /// phi_s = phi0_s(X, Y), re-initialized; with keep_far, cells beyond half the band keep theirs.
+  void update_signed_distance(Body& b, bool keep_far = false) const;
   /// Ghosts of the displacement component 0 (x or r) or 1 (y or z).
   void fill_displacement_ghosts(CellField& xi, int component) const;
 
