@@ -121,7 +121,11 @@ GateResult evaluate(const Gate& g, const std::string& dir, int jobs, RunCache& r
     return res;
   }
   RunFacts f = read_run_facts(req.out);
-  res.value = run_metric(g.metric, o, f);
+  // A run that blew up has no accuracy figure: only whether and when it stopped count.
+  const bool blew_up = f.status == "blew_up" || o.exit_code == exit_blew_up;
+  const bool about_stopping = g.metric == "completed" || g.metric == "blew_up" || g.metric == "dt_over_stable" ||
+                              g.metric == "wall_s";
+  if (!blew_up || about_stopping) res.value = run_metric(g.metric, o, f);
   // What a stability case reports: completed or stopped (time and reason), and the step.
   res.message = fmt::format("{} at t = {:.4g} after {:.0f} steps, dt up to {:.3g} of the eq. (29) bound; {}", f.status,
                             f.t_final, f.steps, f.dt_over_stable, f.reason);

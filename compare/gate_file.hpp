@@ -18,7 +18,9 @@
 /// volume_change (|dV/V| at the end), max_volume_change, max_velocity_inside (at the end),
 /// max_velocity, max_stress, max_displacement, max_stretch (maxima over the run),
 /// dt_over_stable (the largest dt / eq. (29) bound over the steps), remeshes (ZFM's count),
-/// wall_s. Gates on the same scene, back-end and overrides share one run. Of a pair: interface_hausdorff_dx, interface_mean_dx (max over the common
+/// wall_s. Gates on the same scene, back-end and overrides share one run. Of a run that
+/// blew up only completed, blew_up, dt_over_stable and wall_s are measured; the other
+/// metrics fail the gate ("not evaluated") instead of reading the blow-up's values. Of a pair: interface_hausdorff_dx, interface_mean_dx (max over the common
 /// snapshots), velocity_linf (max over them of the domain L-inf of |u_sls - u_zfm|).
 /// Of a ladder (with `ladder = [16, 32, 64]`, `line = "x=0.5"`, optional `norm` (l2) and
 /// `time`): order (least squares, against the finest run), error (the finest

@@ -4,8 +4,10 @@
 // Stiff walls: the elastic-wall cavity (data/scenes/cavity_elastic_wall.toml) at 33^2
 // with mu_s = 0.2 x 10 and x 100, stepped at the eq. (29) bound; the wall is loaded by
 // the fluid's shear, which does not depend on mu_s once the wall is stiff, so its
-// displacement scales like 1 / mu_s. ZFM runs with solid.velocity_extension = "core":
-// with the default ("interface") its boundary nodes creep (zfm_solid.hpp).
+// displacement scales like 1 / mu_s. SLS must show it; ZFM must stay stable, and its
+// ratio is printed: with the default velocity extension its boundary nodes creep, and
+// with "core" the ratio holds at 33^2 to t = 6 but not at 51^2 to t = 10 (the long test
+// below, and data/gates/stability.toml).
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
@@ -32,10 +34,12 @@ struct WallRun {
   std::string status;
 };
 
-WallRun stiff_wall(const std::string& backend, double mu_s) {
-  std::vector<std::string> set{"grid.nx=33",    "grid.ny=33", "time.end=3", "solid.backend=" + backend,
-                               "output.interval=0", "solid.bodies.0.shear_modulus=" + test::num(mu_s)};
-  if (backend == "zfm") set.push_back("solid.velocity_extension=core");
+WallRun stiff_wall(const std::string& backend, double mu_s, int cells = 33, double t_end = 3,
+                   const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> set{"grid.nx=" + std::to_string(cells), "grid.ny=" + std::to_string(cells),
+                               "time.end=" + test::num(t_end), "solid.backend=" + backend, "output.interval=0",
+                               "solid.bodies.0.shear_modulus=" + test::num(mu_s)};
+  set.insert(set.end(), extra.begin(), extra.end());
   Scene sc = test::scene("cavity_elastic_wall", set);
   Simulation sim(sc, make_solid(sc));
   WallRun w;
@@ -79,7 +83,22 @@ TEST_CASE("Stiff walls: stable at the eq. (29) step and the displacement scales 
     CHECK(x10.status == "completed");
     CHECK(x100.status == "completed");
     CHECK(std::max(x10.dt_over_bound, x100.dt_over_bound) <= 1.0);
-    CHECK(std::fabs(ratio - 10.0) <= 2.0);  // within 20 % of 10
+    if (backend == "sls") CHECK(std::fabs(ratio - 10.0) <= 2.0);  // within 20 % of 10
+  }
+}
+
+TEST_CASE("Stiff walls, ZFM at 51^2 to t = 10: the displacement scales like 1 / mu_s (does not hold yet)",
+          "[stability][long]") {
+  for (const std::string extension : {"interface", "core"}) {
+    std::vector<std::string> extra{"solid.velocity_extension=" + extension};
+    WallRun x10 = stiff_wall("zfm", 2.0, 51, 10, extra), x100 = stiff_wall("zfm", 20.0, 51, 10, extra);
+    double ratio = x10.displacement / x100.displacement;
+    std::printf("stiff wall zfm (%s), 51^2, t = 10: max displacement %.4e, %.4e, ratio %.3f\n", extension.c_str(),
+                x10.displacement, x100.displacement, ratio);
+    INFO(extension);
+    CHECK(x10.status == "completed");
+    CHECK(x100.status == "completed");
+    CHECK(std::fabs(ratio - 10.0) <= 2.0);
   }
 }
 
@@ -221,4 +240,47 @@ TEST_CASE("The droplet case without the sphere builds no solid", "[stability]") 
   CHECK(r.phase_s[static_cast<int>(Phase::solid)] == 0.0);
   CHECK(r.phase_s[static_cast<int>(Phase::coupling)] == 0.0);
   CHECK(r.phase_s[static_cast<int>(Phase::interfaces)] > 0.0);
+}
+
+TEST_CASE("The droplet case, coarse: both back-ends complete and agree (does not hold yet)", "[stability][long]") {
+  // dx = 1.6 um (50 x 125), eps = 3.2 um, to t = 70 us: the issue's coarse acceptance.
+  struct Curve {
+    std::vector<double> t, umax;
+    double volume_change = 0;
+    bool completed = true;
+  };
+  auto run = [](const std::string& backend) {
+    Scene sc = test::scene("droplet_pool_sphere", {"grid.nx=50", "grid.ny=125", "interface.half_width=3.2",
+                                                   "solid.backend=" + backend});
+    Simulation sim(sc, make_solid(sc));
+    Curve c;
+    while (sim.time() < sc.t_end - 1e-9) {
+      StepRecord r = sim.step(sim.next_dt());
+      if (!std::isfinite(r.max_velocity) || r.max_velocity > 100) {
+        c.completed = false;
+        std::printf("droplet %s: stopped at t = %.2f us (max |u| = %.3g m/s)\n", backend.c_str(), r.t, r.max_velocity);
+        break;
+      }
+      c.t.push_back(r.t);
+      c.umax.push_back(r.max_velocity);
+      c.volume_change = std::max(c.volume_change, std::fabs(r.solid.at(1)));
+    }
+    return c;
+  };
+  Curve sls = run("sls"), zfm = run("zfm");
+  double worst = 0;
+  for (size_t k = 0, m = 0; k < sls.t.size(); ++k) {
+    while (m + 1 < zfm.t.size() && zfm.t[m + 1] < sls.t[k]) ++m;
+    if (m + 1 >= zfm.t.size()) break;
+    double a = (sls.t[k] - zfm.t[m]) / (zfm.t[m + 1] - zfm.t[m]);
+    double uz = (1 - a) * zfm.umax[m] + a * zfm.umax[m + 1];
+    worst = std::max(worst, std::fabs(sls.umax[k] - uz) / std::max(sls.umax[k], uz));
+  }
+  std::printf("droplet, coarse: sphere volume change SLS %.3e, ZFM %.3e; max-velocity curves differ by up to %.1f %%\n",
+              sls.volume_change, zfm.volume_change, 100 * worst);
+  CHECK(sls.completed);
+  CHECK(zfm.completed);
+  CHECK(sls.volume_change < 1e-2);
+  CHECK(zfm.volume_change < 1e-2);
+  CHECK(worst <= 0.1);
 }
