@@ -3,7 +3,9 @@
 Reads DIR/compare.json (fsiv pair) with the two run files it names, and DIR/converge.json
 (fsiv converge) when present; writes DIR/report.html and DIR/*.png beside them.
 Plots: time series of both runs (max |u|, solid volume change, max |u| inside the solid,
-kinetic and elastic energy), interface overlays (zero contour of solid_phi_s) at the
+kinetic and elastic energy; a run that blew up is drawn to its last regular snapshot),
+interface overlays (zero contours of solid_phi_s, and dashed
+those of the fluids' level sets phi_<fluid>) at the
 snapshots nearest the given times (default: four spread over the run), and for a
 convergence ladder the error against grid spacing (with reference slopes) and against
 run time.
@@ -37,6 +39,18 @@ def snapshot_near(f, t):
     return best
 
 
+def good_until(f):
+    """The last time whose state is trusted: the end, or for a run that blew up the
+    last regular snapshot (the steps after it may already be diverging)."""
+    status = f.attrs.get("status", b"")
+    status = status.decode() if isinstance(status, bytes) else str(status)
+    if status != "blew_up":
+        return np.inf
+    snaps = f["snapshots"]
+    times = [snaps[k].attrs["time"] for k in snaps if not snaps[k].attrs.get("last_good", 0)]
+    return max(times) if times else np.inf
+
+
 def series_plot(runs, out):
     names = [("max_velocity", "max |u|"), ("solid_volume_change", "solid volume change (V - V0)/V0"),
              ("solid_max_velocity_inside", "max |u| inside the solid"), ("kinetic_energy", "kinetic energy"),
@@ -46,7 +60,9 @@ def series_plot(runs, out):
         for backend, f in runs:
             s = f["series"]
             if key in s:
-                ax.plot(s["t"][:], s[key][:], label=backend, color=COLOURS.get(backend))
+                t = s["t"][:]
+                keep = t <= good_until(f)
+                ax.plot(t[keep], s[key][:][keep], label=backend, color=COLOURS.get(backend))
         ax.set_xlabel("t")
         ax.set_title(label, fontsize=10)
         if key == "solid_max_velocity_inside":
@@ -71,6 +87,11 @@ def overlay_plot(runs, times, out):
             xc, yc = 0.5 * (xn[1:] + xn[:-1]), 0.5 * (yn[1:] + yn[:-1])
             ax.contour(xc, yc, snap["solid_phi_s"][:], levels=[0.0], colors=COLOURS.get(backend), linewidths=1.2)
             ax.plot([], [], color=COLOURS.get(backend), label=backend)
+            # the fluids' interfaces too (the droplet's drop and pool), dashed
+            for name in snap:
+                if name.startswith("phi_"):
+                    ax.contour(xc, yc, snap[name][:], levels=[0.0], colors=COLOURS.get(backend),
+                               linewidths=0.8, linestyles="dashed")
         ax.set_aspect("equal")
         ax.set_title("t = %.4g" % t, fontsize=10)
         ax.legend(fontsize=8)
