@@ -50,6 +50,17 @@
 ///   rotation 32/64/128 2.7e-2, 4.5e-3             1.1e-1, 2.6e-2, 6.0e-3
 /// A constant extension (as SLS extends its velocity) was tried: it lags the boundary
 /// nodes of a rotating disk by O(dx) (max |sigma| / mu_s = 11.6 at 64^2).
+///
+/// Stiff walls (open): with elements about the fluid spacing (mesh_size 0.75 to 1.5) the
+/// wall with mu_s = 200 grows node-scale noise exponentially at a rate that does not
+/// depend on dt (cfl 1, 0.5, 0.25 give the same history), so it is the semi-discrete
+/// coupling, not the time step: the stress the grid sees (ZZ nodal values sampled at the
+/// cell centres, then differenced) is not the adjoint of the node velocity (bilinear
+/// from the cells), and the mismatch can feed energy in. mesh_size 0.5 or 2 stays steady;
+/// area-averaged nodal stress instead of ZZ slows the growth (x1.3 per 0.5 time units
+/// instead of x2) without stopping it; the element stress sampled directly (P0) is worse.
+/// A transfer that is the adjoint of the interpolation (spread nodal forces, as immersed-
+/// boundary methods do) would be the fix to try.
 #include <array>
 #include <functional>
 #include <vector>
