@@ -51,20 +51,27 @@ double SlsSolid::reference_distance(const Body& b, double X, double Y) const {
   return (1 - a) * (1 - c) * at(i, j) + a * (1 - c) * at(i + 1, j) + (1 - a) * c * at(i, j + 1) + a * c * at(i + 1, j + 1);
 }
 
-void SlsSolid::update_signed_distance(Body& b, bool keep_far) const {
+void SlsSolid::update_signed_distance(Body& b, bool keep_far, double max_move) const {
   // Far out in the band (beyond half of it) the map is advected and extended only
   // approximately (the extension has not converged there and the reset past the band is a
   // jump): a fold there mapped cells back into the reference shape, a spurious solid
   // island (the droplet case blew up so at t = 11.7 us, dx = 0.8 um). There phi_s keeps
   // its last value, a distance the re-initialization below corrects.
+  // Nearer, a strongly sheared map extrapolated along the normal can still land inside
+  // the reference shape (the soft disk in shear grew four islands by stretch 1.8): a cell
+  // outside cannot come nearer to the solid in one step than the solid moves, so its
+  // phi_s may fall by at most max_move.
   const double far = 0.5 * b.spec.band_cells * grid_.min_spacing();
   for_each_cell(grid_, [&](int i, int j) {
-    if (keep_far && b.phi_s(i, j) > far) return;
+    const double old = b.phi_s(i, j);
+    if (keep_far && old > far) return;
     double X = grid_.x_cell(i) - b.xi_x(i, j), Y = grid_.y_cell(j) - b.xi_y(i, j);
     if (!std::isfinite(X) || !std::isfinite(Y))
       throw std::runtime_error("SLS: the reference map of body '" + b.spec.name + "' is not finite at cell (" +
                                std::to_string(i) + ", " + std::to_string(j) + ")");
-    b.phi_s(i, j) = reference_distance(b, X, Y);
+    double phi = reference_distance(b, X, Y);
+    if (keep_far && old > 0) phi = std::max(phi, old - max_move);
+    b.phi_s(i, j) = phi;
   });
   tools_.reinitialize(b.phi_s, 4, false);  // phi0(X) is a distance only where the map is isometric
 }
@@ -171,7 +178,9 @@ void SlsSolid::advance(const FluidState& state, double dt) {
     for_each_cell(grid_, [&](int i, int j) {
       if (b.phi_s(i, j) >= band) b.xi_x(i, j) = b.xi_y(i, j) = 0.0;
     });
-    update_signed_distance(b, true);
+    double umax = 0;
+    for_each_cell(grid_, [&](int i, int j) { umax = std::max(umax, std::hypot(ue(i, j), ve(i, j))); });
+    update_signed_distance(b, true, umax * dt + grid_.min_spacing());
   }
 }
 

@@ -30,6 +30,7 @@
 /// Time step (eq. 29): (dx / 3) sqrt(rho_s / mu_s), rho_s the background fluid's density.
 #include <array>
 #include <functional>
+#include <limits>
 #include <vector>
 
 #include "level_set.hpp"
@@ -69,8 +70,10 @@ class SlsSolid final : public SolidModel {
     mutable double rho_seen = 1.0;
   };
   double reference_distance(const Body& b, double X, double Y) const;
-  /// phi_s = phi0_s(X, Y), re-initialized; with keep_far, cells beyond half the band keep theirs.
-  void update_signed_distance(Body& b, bool keep_far = false) const;
+  /// phi_s = phi0_s(X, Y), re-initialized; with keep_far (after an advance), cells beyond
+  /// half the band keep theirs and a cell outside falls by at most max_move.
+  void update_signed_distance(Body& b, bool keep_far = false,
+                              double max_move = std::numeric_limits<double>::infinity()) const;
   /// Ghosts of the displacement component 0 (x or r) or 1 (y or z).
   void fill_displacement_ghosts(CellField& xi, int component) const;
 
