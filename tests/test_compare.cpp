@@ -175,3 +175,45 @@ TEST_CASE("fsiv gate: one passing and one failing gate exit 1 and the JUnit XML 
   CHECK(err.str().find("bad.toml:7") != std::string::npos);
   CHECK(err.str().find("gate.tolerance") != std::string::npos);
 }
+
+TEST_CASE("fsiv gate: divide_by and two-sided bounds, and gates on the same run share it", "[compare]") {
+  use_built_fsiv();
+  std::string dir = test::scratch_dir("gate_ratio");
+  std::string gates = dir + "/gates.toml";
+  const std::string scene = test::scene_path("couette_elastic_layer");
+  auto gate = [&](const std::string& name, const std::string& sets, const std::string& rest) {
+    return "[[gate]]\nname = \"" + name + "\"\nscene = \"" + scene + "\"\nbackend = \"sls\"\nset = [" + sets +
+           "]\nmetric = \"max_velocity\"\n" + rest + "\n";
+  };
+  const std::string coarse = "\"grid.ny=16\", \"grid.nx=4\", \"time.end=0.5\"";
+  std::ofstream(gates) << gate("base", coarse, "max = 10") << gate("same run", coarse, "divide_by = \"base\"\nmin = 0.999\nmax = 1.001")
+                       << gate("other run", "\"grid.ny=8\", \"grid.nx=4\", \"time.end=0.5\"",
+                               "divide_by = \"base\"\nmin = 2\nmax = 3");
+  std::ostringstream out;
+  auto* old = std::cout.rdbuf(out.rdbuf());
+  int rc = cli_main({"gate", gates, "--out", dir + "/runs", "--junit", dir + "/gates.xml"});
+  std::cout.rdbuf(old);
+  std::printf("%s", out.str().c_str());
+  CHECK(rc == exit_check_failed);
+  std::string xml = read_text(dir + "/gates.xml");
+  CHECK(xml.find("failures=\"1\"") != std::string::npos);
+  auto failing = xml.find("name=\"other run\"");
+  REQUIRE(failing != std::string::npos);
+  CHECK(xml.find("bound in [2, 3]", failing) != std::string::npos);
+  CHECK(std::filesystem::exists(dir + "/runs/base/run.h5"));
+  CHECK_FALSE(std::filesystem::exists(dir + "/runs/same_run/run.h5"));  // it read base's run
+  CHECK(std::filesystem::exists(dir + "/runs/other_run/run.h5"));
+
+  for (const auto& [rest, key] : std::vector<std::pair<std::string, std::string>>{
+           {"divide_by = \"nope\"\nmax = 1", "gate.divide_by"}, {"min = 2\nmax = 1", "gate.min"}}) {
+    std::string bad = dir + "/bad.toml";
+    std::ofstream(bad) << gate("base", coarse, "max = 10") << gate("second", coarse, rest);
+    std::ostringstream err;
+    auto* old_err = std::cerr.rdbuf(err.rdbuf());
+    rc = cli_main({"gate", bad});
+    std::cerr.rdbuf(old_err);
+    INFO(err.str());
+    CHECK(rc == exit_bad_input);
+    CHECK(err.str().find(key) != std::string::npos);
+  }
+}
