@@ -124,19 +124,29 @@ VolumeCorrectionReport VolumeCorrector::correct(TriangleMesh& m, const std::vect
   factor_->elements = m.elements();
   factor_->dofs = ndof;
   auto& llt = factor_->llt;
-  // G^T G is factored afresh every iteration: keeping the factor across steps (a chord
-  // method, half the cost) left the error at 1e-11 instead of 1e-15 and let it run away
-  // on the elastic-wall cavity at t = 8.8.
+  // The step (G^T G + lambda D) dx = -G^T r is computed in its dual form: by the
+  // push-through identity (G^T G + lambda D)^-1 G^T = D^-1 G^T (G D^-1 G^T + lambda I)^-1,
+  //   (G D^-1 G^T + lambda I) y = r,   dx = -D^-1 G^T y,
+  // the same step from a system of one row per residual (a node patch) instead of one per
+  // free coordinate: half the size, and a factorization several times cheaper. It is
+  // factored afresh every iteration: keeping the factor across steps (a chord method)
+  // left the error at 1e-11 instead of 1e-15 and let it run away on the elastic-wall
+  // cavity at t = 8.8.
+  Eigen::VectorXd d_inv;
   auto factor = [&](const Sparse& G) {
-    Sparse N = Sparse(G.transpose()) * G;
-    Eigen::VectorXd diag = N.diagonal();
-    for (int d = 0; d < ndof; ++d) N.coeffRef(d, d) += 1e-6 * diag(d) + 1e-300;
+    Eigen::VectorXd diag = Eigen::VectorXd::Zero(ndof);
+    for (int c = 0; c < G.outerSize(); ++c)
+      for (Sparse::InnerIterator it(G, c); it; ++it) diag(c) += it.value() * it.value();
+    d_inv = diag.unaryExpr([](double v) { return v > 0 ? 1.0 / v : 0.0; });
+    Sparse M = G * d_inv.asDiagonal() * Sparse(G.transpose());
+    for (int k = 0; k < M.rows(); ++k) M.coeffRef(k, k) += 1e-6;
     if (!factor_->analysed) {
-      llt.analyzePattern(N);
+      llt.analyzePattern(M);
       factor_->analysed = true;
     }
-    llt.factorize(N);
-    if (llt.info() != Eigen::Success) throw std::runtime_error("ZFM volume correction: CHOLMOD could not factor G^T G");
+    llt.factorize(M);
+    if (llt.info() != Eigen::Success)
+      throw std::runtime_error("ZFM volume correction: CHOLMOD could not factor G D^-1 G^T");
   };
   while (rep.final_error > tolerance && rep.iterations < max_iterations) {
     std::vector<Eigen::Triplet<double, int>> entries;
@@ -144,10 +154,9 @@ VolumeCorrectionReport VolumeCorrector::correct(TriangleMesh& m, const std::vect
     residuals(m, axisymmetric, measure_, &dof, r, &entries);
     Sparse G(static_cast<int>(r.size()), ndof);
     G.setFromTriplets(entries.begin(), entries.end());
-    const Eigen::VectorXd rhs = -(G.transpose() * r);
     factor(G);
     const std::vector<Point2> before = m.x;
-    Eigen::VectorXd dx = llt.solve(rhs);
+    Eigen::VectorXd dx = -(d_inv.asDiagonal() * (G.transpose() * llt.solve(r)));
     // Trust region: no node moves more than max_step in one iteration. Directions that
     // G barely sees (where it is close to rank deficient) would otherwise take large
     // moves for a tiny gain, and the grid's velocity never brings such element-scale

@@ -14,7 +14,8 @@
 ///
 ///   (G^T G + lambda D) dx = -G^T r,   D = diag(G^T G),  lambda = 1e-6,
 ///
-/// solved sparse with CHOLMOD (SuiteSparse; simplicial: the systems are small, and the
+/// computed in the equivalent dual form (G D^-1 G^T + lambda I) y = r, dx = -D^-1 G^T y
+/// (one unknown per residual instead of per free coordinate), solved sparse with CHOLMOD (SuiteSparse; simplicial: the systems are small, and the
 /// supernodal path would wake BLAS threads for nothing). The ordering and symbolic
 /// factor are kept while the mesh's topology and held nodes stay the same. The Levenberg term makes the step the
 /// smallest one (in the D-norm) when the mesh has more free coordinates than elements,
