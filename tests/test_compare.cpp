@@ -119,6 +119,17 @@ std::string read_text(const std::string& path) {
   return s.str();
 }
 
+/// Runs `fsiv gate FILE --out DIR/runs --junit DIR/gates.xml`, echoing its table: the
+/// exit code and the JUnit XML.
+std::pair<int, std::string> run_gate_file(const std::string& file, const std::string& dir) {
+  std::ostringstream out;
+  auto* old = std::cout.rdbuf(out.rdbuf());
+  int rc = cli_main({"gate", file, "--out", dir + "/runs", "--junit", dir + "/gates.xml"});
+  std::cout.rdbuf(old);
+  std::printf("%s", out.str().c_str());
+  return {rc, read_text(dir + "/gates.xml")};
+}
+
 }  // namespace
 
 TEST_CASE("fsiv converge on the Couette sandwich: order >= 0.9 for both back-ends", "[compare]") {
@@ -151,13 +162,8 @@ TEST_CASE("fsiv gate: one passing and one failing gate exit 1 and the JUnit XML 
                        << "[[gate]]\nname = \"interfaces identical\"\nscene = \"" << test::scene_path("couette_elastic_layer")
                        << "\"\nbackend = \"pair\"\nset = [\"grid.ny=16\", \"grid.nx=4\", \"time.end=0.5\", \"output.interval=0.25\"]\n"
                        << "metric = \"interface_hausdorff_dx\"\nmax = 1e-9\n";
-  std::ostringstream out;
-  auto* old = std::cout.rdbuf(out.rdbuf());
-  int rc = cli_main({"gate", gates, "--out", dir + "/runs", "--junit", dir + "/gates.xml"});
-  std::cout.rdbuf(old);
-  std::printf("%s", out.str().c_str());
+  auto [rc, xml] = run_gate_file(gates, dir);
   CHECK(rc == exit_check_failed);
-  std::string xml = read_text(dir + "/gates.xml");
   CHECK(xml.find("failures=\"1\"") != std::string::npos);
   auto failing = xml.find("name=\"interfaces identical\"");
   REQUIRE(failing != std::string::npos);
@@ -189,13 +195,8 @@ TEST_CASE("fsiv gate: divide_by and two-sided bounds, and gates on the same run 
   std::ofstream(gates) << gate("base", coarse, "max = 10") << gate("same run", coarse, "divide_by = \"base\"\nmin = 0.999\nmax = 1.001")
                        << gate("other run", "\"grid.ny=8\", \"grid.nx=4\", \"time.end=0.5\"",
                                "divide_by = \"base\"\nmin = 2\nmax = 3");
-  std::ostringstream out;
-  auto* old = std::cout.rdbuf(out.rdbuf());
-  int rc = cli_main({"gate", gates, "--out", dir + "/runs", "--junit", dir + "/gates.xml"});
-  std::cout.rdbuf(old);
-  std::printf("%s", out.str().c_str());
+  auto [rc, xml] = run_gate_file(gates, dir);
   CHECK(rc == exit_check_failed);
-  std::string xml = read_text(dir + "/gates.xml");
   CHECK(xml.find("failures=\"1\"") != std::string::npos);
   auto failing = xml.find("name=\"other run\"");
   REQUIRE(failing != std::string::npos);
