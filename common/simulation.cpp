@@ -116,6 +116,9 @@ void Simulation::update_properties() {
 }
 
 StableDtTerms Simulation::stable_dt_terms() const {
+  // The state these terms read (u, t, the solid) changes only in a step, so the terms of
+  // the current step are computed once, though next_dt, the run loop and step all ask.
+  if (dt_terms_ && dt_terms_->first == steps_) return dt_terms_->second;
   const double inf = std::numeric_limits<double>::infinity();
   StableDtTerms terms{inf, inf, fluid_->max_stable_dt(), inf, solid_->max_stable_dt()};
   terms.advection = advection_->max_stable_dt(vel_, bc_.max_wall_speed(t_));
@@ -126,6 +129,7 @@ StableDtTerms Simulation::stable_dt_terms() const {
   double fmax = 0;
   for (const auto& f : forces_) fmax = std::max(fmax, f->max_magnitude(grid_, t_));
   if (fmax > 0) terms.body_force = std::sqrt(2.0 * grid_.min_spacing() / fmax);
+  dt_terms_.emplace(steps_, terms);
   return terms;
 }
 

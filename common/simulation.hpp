@@ -26,6 +26,7 @@
 /// eq. (27)-(28) are unchanged with phi in place of p. The pressure starts as the one that balances the initial forces
 /// (P p0 = -D~ F(t0)), so that a fluid at rest under gravity stays at rest from step 1.
 #include <memory>
+#include <optional>
 
 #include "advection.hpp"
 #include "body_force.hpp"
@@ -130,6 +131,7 @@ class Simulation {
   double matrix_dt_ = -1.0, matrix_theta_ = -1.0, wall_theta_ = -1.0, dt_current_ = -1.0;
   double t_ = 0.0;
   long steps_ = 0;
+  mutable std::optional<std::pair<long, StableDtTerms>> dt_terms_;  ///< (steps_, terms) of the current step
 };
 
 }  // namespace fsiv

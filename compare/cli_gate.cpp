@@ -6,15 +6,15 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <iostream>
+#include <map>
+#include <stdexcept>
 #include <nlohmann/json.hpp>
 
 #include "cli.hpp"
 #include "cli_commands.hpp"
 #include "gate_file.hpp"
 #include "run_comparison.hpp"
-#include "run_file.hpp"
 #include "study_runs.hpp"
 
 namespace fsiv {
@@ -41,27 +41,21 @@ std::string slug(const std::string& name) {
   return s;
 }
 
-double run_metric(const std::string& metric, const RunOutcome& o, const RunFacts& f) {
-  const bool blew_up = f.status == "blew_up" || o.exit_code == exit_blew_up;
+/// A metric of one run (gate_file.hpp lists them).
+double run_metric(const std::string& metric, bool blew_up, const RunFacts& f) {
   if (metric == "completed") return f.status == "completed" && !blew_up ? 1.0 : 0.0;
   if (metric == "blew_up") return blew_up ? 1.0 : 0.0;
   if (metric == "volume_change") return std::fabs(f.volume_change_final);
   if (metric == "max_volume_change") return f.volume_change_max;
   if (metric == "max_velocity_inside") return f.max_velocity_inside_final;
   if (metric == "max_velocity") return f.max_velocity;
+  if (metric == "max_stress") return f.max_stress;
   if (metric == "max_displacement") return f.max_displacement;
   if (metric == "max_stretch") return f.max_stretch;
   if (metric == "dt_over_stable") return f.dt_over_stable;
-  if (metric == "remeshes") {
-    RunFile r(f.path);
-    return r.has_series("solid_remeshes") && !r.series("solid_remeshes").empty() ? r.series("solid_remeshes").back() : 0.0;
-  }
+  if (metric == "remeshes") return f.remeshes;
   if (metric == "wall_s") return f.wall_s;
-  RunFile r(f.path);  // max_stress
-  double m = 0;
-  if (r.has_series("solid_max_stress"))
-    for (double v : r.series("solid_max_stress")) m = std::max(m, v);
-  return m;
+  throw std::logic_error("gate metric '" + metric + "' has no run value");
 }
 
 /// Single runs already made for this gate file: key (scene, back-end, overrides) -> (file, outcome).
@@ -125,7 +119,7 @@ GateResult evaluate(const Gate& g, const std::string& dir, int jobs, RunCache& r
   const bool blew_up = f.status == "blew_up" || o.exit_code == exit_blew_up;
   const bool about_stopping = g.metric == "completed" || g.metric == "blew_up" || g.metric == "dt_over_stable" ||
                               g.metric == "wall_s";
-  if (!blew_up || about_stopping) res.value = run_metric(g.metric, o, f);
+  if (!blew_up || about_stopping) res.value = run_metric(g.metric, blew_up, f);
   // What a stability case reports: completed or stopped (time and reason), and the step.
   res.message = fmt::format("{} at t = {:.4g} after {:.0f} steps, dt up to {:.3g} of the eq. (29) bound; {}", f.status,
                             f.t_final, f.steps, f.dt_over_stable, f.reason);

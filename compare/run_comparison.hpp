@@ -29,8 +29,9 @@ struct RunFacts {
   double steps = 0, wall_s = 0, t_final = 0;
   double volume_change_final = 0, volume_change_max = 0, max_velocity_inside_final = 0;
   double kinetic_energy_final = 0, elastic_energy_final = 0;
-  /// maxima over the run: |u| in the domain, the solid's displacement and principal stretch
-  double max_velocity = 0, max_displacement = 0, max_stretch = 0;
+  /// maxima over the run: |u| in the domain, the solid's stress, displacement and principal stretch
+  double max_velocity = 0, max_stress = 0, max_displacement = 0, max_stretch = 0;
+  double remeshes = 0;  ///< a Lagrangian back-end's re-meshes over the run (solid_remeshes at the end)
   /// max over the steps of dt / dt_stable (eq. 29, without the cfl factor); 0 if no term applied
   double dt_over_stable = 0;
   std::vector<std::pair<std::string, double>> phase_s;  ///< totals per phase

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -283,9 +284,14 @@ void ZfmSolid::advance(const FluidState& state, double dt) {
       // The solid side's velocity, extended across the interface (solid.velocity_extension):
       // the velocity gradient jumps there (the solid carries part of the shear), and
       // interpolating across that kink would shear the outermost element layer by O(1).
-      CellField ue = uc, ve = vc, from = b.phi_s;
+      CellField ue = uc, ve = vc;
       const double shift = settings_.velocity_extension == "core" ? eps_ : 0.0;
-      for_each_cell(grid_, [&](int i, int j) { from(i, j) += shift; });
+      std::optional<CellField> core;  // phi_s + eps: "inside" is where chi = 1
+      if (shift > 0) {
+        core = b.phi_s;
+        for_each_cell(grid_, [&](int i, int j) { (*core)(i, j) += shift; });
+      }
+      const CellField& from = core ? *core : b.phi_s;
       const double band = 3 * std::max(grid_.dx, grid_.dy) + shift;
       const int sweeps = 16 + static_cast<int>(std::ceil(2 * shift / grid_.min_spacing()));
       tools_.extend(from, ue, band, sweeps, true);
