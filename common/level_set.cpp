@@ -44,12 +44,13 @@ void LevelSetTools::transport_rate(const CellField& phi, const CellField& uc, co
   });
 }
 
-void LevelSetTools::advect(CellField& phi, const VelocityAt& velocity, double t, double dt,
-                           const CellField* source) const {
+void LevelSetTools::advect(CellField& phi, const VelocityAt& velocity, double t, double dt, const CellField* source,
+                           const GhostFill& fill) const {
+  const GhostFill ghosts = fill ? fill : GhostFill([this](CellField& f) { bc_.fill_ghosts(f); });
   CellField uc(grid_), vc(grid_), rate(grid_), phi0 = phi, stage = phi;
   auto rk_stage = [&](double time, CellField& in) {
     velocity(time, uc, vc);
-    bc_.fill_ghosts(in);
+    ghosts(in);
     transport_rate(in, uc, vc, rate);
     if (source) for_each_cell(grid_, [&](int i, int j) { rate(i, j) += (*source)(i, j); });
   };
@@ -59,7 +60,7 @@ void LevelSetTools::advect(CellField& phi, const VelocityAt& velocity, double t,
   for_each_cell(grid_, [&](int i, int j) { stage(i, j) = 0.75 * phi0(i, j) + 0.25 * (stage(i, j) + dt * rate(i, j)); });
   rk_stage(t + 0.5 * dt, stage);  // phi = 1/3 phi0 + 2/3 (phi2 + dt L(phi2))
   for_each_cell(grid_, [&](int i, int j) { phi(i, j) = phi0(i, j) / 3.0 + 2.0 / 3.0 * (stage(i, j) + dt * rate(i, j)); });
-  bc_.fill_ghosts(phi);
+  ghosts(phi);
 }
 
 void LevelSetTools::reinit_rate(const CellField& phi, const CellField& phi0, const CellField& distance0,
@@ -129,7 +130,9 @@ void LevelSetTools::curvature(const CellField& phi, CellField& kappa) const {
   bc_.fill_ghosts(kappa);
 }
 
-void LevelSetTools::extend(const CellField& phi, CellField& q, double band, int iterations, bool linear) const {
+void LevelSetTools::extend(const CellField& phi, CellField& q, double band, int iterations, bool linear,
+                           const GhostFill& fill) const {
+  const GhostFill ghosts = fill ? fill : GhostFill([this](CellField& f) { bc_.fill_ghosts(f); });
   const double dtau = 0.5 * grid_.min_spacing();
   auto normal = [&](int i, int j, double& nx, double& ny) {
     nx = (phi(i + 1, j) - phi(i - 1, j)) / (2 * grid_.dx);
@@ -153,7 +156,7 @@ void LevelSetTools::extend(const CellField& phi, CellField& q, double band, int 
   std::vector<double> next(cells.size());
   // One Jacobi sweep of dq/dtau + n . grad q = rhs in the band, upwind from the inside.
   auto sweep = [&](CellField& f, const CellField* rhs) {
-    bc_.fill_ghosts(f);
+    ghosts(f);
     for (size_t k = 0; k < cells.size(); ++k) {
       const auto [i, j, nx, ny] = cells[k];
       double fx = nx > 0 ? (f(i, j) - f(i - 1, j)) / grid_.dx : (f(i + 1, j) - f(i, j)) / grid_.dx;
@@ -164,17 +167,17 @@ void LevelSetTools::extend(const CellField& phi, CellField& q, double band, int 
   };
   CellField qn(grid_);
   if (linear) {  // the normal derivative inside, then extended constant
-    bc_.fill_ghosts(q);
+    ghosts(q);
     for_each_cell(grid_, [&](int i, int j) {
       double nx, ny;
       if (phi(i, j) < 0 && normal(i, j, nx, ny))
         qn(i, j) = nx * (q(i + 1, j) - q(i - 1, j)) / (2 * grid_.dx) + ny * (q(i, j + 1) - q(i, j - 1)) / (2 * grid_.dy);
     });
     for (int it = 0; it < iterations; ++it) sweep(qn, nullptr);
-    bc_.fill_ghosts(qn);
+    ghosts(qn);
   }
   for (int it = 0; it < iterations; ++it) sweep(q, linear ? &qn : nullptr);
-  bc_.fill_ghosts(q);
+  ghosts(q);
 }
 
 double LevelSetTools::enclosed_volume(const CellField& phi, double eps) const {

@@ -35,9 +35,15 @@ class LevelSetTools {
   /// The velocity at a time: for the flow solve it is u^n throughout the step; for a
   /// prescribed-velocity scene it is evaluated at each Runge-Kutta stage.
   using VelocityAt = std::function<void(double t, CellField& uc, CellField& vc)>;
+  /// Fills a field's ghost cells; by default the boundary rule for cell fields. A field
+  /// with its own parity (a radial component, odd on the axis; a displacement that is
+  /// zero on a no-slip wall) passes its own, so that the WENO stencils and the upwind
+  /// differences of the extension see the right values across the boundary.
+  using GhostFill = std::function<void(CellField& f)>;
   /// One SSP-RK3 step of the transport equation from t to t + dt; with `source`, of
   /// dphi/dt + u . grad phi = source (held over the step).
-  void advect(CellField& phi, const VelocityAt& velocity, double t, double dt, const CellField* source = nullptr) const;
+  void advect(CellField& phi, const VelocityAt& velocity, double t, double dt, const CellField* source = nullptr,
+              const GhostFill& fill = {}) const;
   /// `iterations` pseudo-time steps of the re-initialization equation; with
   /// `subcell_fix` the cells beside the interface relax to their distance from it.
   void reinitialize(CellField& phi, int iterations, bool subcell_fix) const;
@@ -45,7 +51,9 @@ class LevelSetTools {
   /// Extends q from {phi < 0} into {0 <= phi < band}: constant along the normal, or,
   /// with `linear`, with its normal derivative extended first (Aslam 2004), which
   /// reproduces a linear field exactly.
-  void extend(const CellField& phi, CellField& q, double band, int iterations, bool linear = false) const;
+  /// The normal derivative of q has q's parity across an axis or wall, so `fill` serves both.
+  void extend(const CellField& phi, CellField& q, double band, int iterations, bool linear = false,
+              const GhostFill& fill = {}) const;
   double enclosed_volume(const CellField& phi, double eps) const;
 
  private:

@@ -79,7 +79,8 @@ void SlsSolid::update_signed_distance(Body& b, bool keep_far, double max_move) c
 double SlsSolid::max_stable_dt() const {
   double dt = std::numeric_limits<double>::infinity();
   for (size_t k = 0; k < bodies_.size(); ++k)
-    dt = std::min(dt, grid_.min_spacing() / 3.0 * std::sqrt(bodies_[k].rho_seen / bodies_[k].spec.shear_modulus));
+    dt = std::min(dt, elastic_dt(grid_.min_spacing(), bodies_[k].rho_seen, bodies_[k].spec.shear_modulus,
+                                 bodies_[k].stretch_seen));
   return dt;
 }
 
@@ -132,6 +133,22 @@ CellStress SlsSolid::stress(size_t k) const {
       tt(i, j) = mu * (hoop * hoop - 1);
     }
   });
+  // Outside (phi_s >= 0) the map is an extrapolation, and near an axis r / X is singular
+  // where it reaches X = 0 at r > 0: the droplet's sphere, its pole flattened by the
+  // pinch-off jet, had a hoop stretch of 37 two cells outside, under the coupling force.
+  // The stress there is the interior's, extended constant along the normal over the
+  // force's support and the divergence stencil beyond it, so div(chi sigma) carries the
+  // interface's own stress (eq. 20's sigma . n delta). A linear extension went unstable.
+  const double band = eps_ + 2 * grid_.min_spacing();
+  const int sweeps = 2 * static_cast<int>(std::ceil(band / grid_.min_spacing())) + 2;
+  const LevelSetTools::GhostFill odd_on_axis = [this](CellField& f) {
+    bc_.fill_ghosts(f);
+    if (bc_.side(Side::left).kind != BoundaryKind::axis) return;
+    for (int k = 1; k <= CellField::ghost; ++k)
+      for (int j = -CellField::ghost; j < grid_.ny + CellField::ghost; ++j) f(-k, j) = -f(k - 1, j);
+  };
+  for (CellField* c : {&xx, &yy, &tt}) tools_.extend(b.phi_s, *c, band, sweeps);
+  tools_.extend(b.phi_s, xy, band, sweeps, false, odd_on_axis);  // sigma_rz is odd in r
   return s;
 }
 
@@ -148,8 +165,10 @@ void SlsSolid::set_displacement(size_t k, const std::function<std::array<double,
 void SlsSolid::add_coupling_force(const FluidState& state, VelocityField& accel) const {
   for (size_t k = 0; k < bodies_.size(); ++k) {
     const Body& b = bodies_[k];
-    add_coupling(grid_, bc_, stress(k), b.phi_s, eps_, state.density, split_coupling_, accel);
+    const CellStress s = stress(k);
+    add_coupling(grid_, bc_, s, b.phi_s, eps_, state.density, split_coupling_, accel);
     b.rho_seen = min_density_in_solid(grid_, b.phi_s, eps_, state.density, b.spec.density);
+    b.stretch_seen = max_stretch_in_support(grid_, s, b.phi_s, eps_, b.spec.shear_modulus);
   }
 }
 
@@ -161,17 +180,21 @@ void SlsSolid::advance(const FluidState& state, double dt) {
     max_velocity_inside_ = max_speed_inside(grid_, uc, vc, b.phi_s, max_velocity_inside_);
     const double band = b.spec.band_cells * grid_.min_spacing();
     const int sweeps = 2 * b.spec.band_cells;  // dtau = dx / 2 per sweep
+    // The velocity and the displacement share their parity across the boundary: zero on
+    // a no-slip wall, the radial component odd on the axis (fill_displacement_ghosts).
+    const LevelSetTools::GhostFill radial = [this](CellField& f) { fill_displacement_ghosts(f, 0); };
+    const LevelSetTools::GhostFill axial = [this](CellField& f) { fill_displacement_ghosts(f, 1); };
     CellField ue = uc, ve = vc;  // the extended velocity
-    tools_.extend(b.phi_s, ue, band, sweeps);
-    tools_.extend(b.phi_s, ve, band, sweeps);
+    tools_.extend(b.phi_s, ue, band, sweeps, false, radial);
+    tools_.extend(b.phi_s, ve, band, sweeps, false, axial);
     auto velocity_at = [&](double, CellField& u, CellField& v) {
       u = ue;
       v = ve;
     };
-    tools_.advect(b.xi_x, velocity_at, state.t, dt, &ue);
-    tools_.advect(b.xi_y, velocity_at, state.t, dt, &ve);
-    tools_.extend(b.phi_s, b.xi_x, band, sweeps, true);  // linear: the map's gradient is the strain
-    tools_.extend(b.phi_s, b.xi_y, band, sweeps, true);
+    tools_.advect(b.xi_x, velocity_at, state.t, dt, &ue, radial);
+    tools_.advect(b.xi_y, velocity_at, state.t, dt, &ve, axial);
+    tools_.extend(b.phi_s, b.xi_x, band, sweeps, true, radial);  // linear: the map's gradient is the strain
+    tools_.extend(b.phi_s, b.xi_y, band, sweeps, true, axial);
     // Beyond the band the map is not used: reset it there (X = x), instead of letting the
     // fluid's circulation wind it up without bound (the elastic-wall cavity's vortex took
     // it to non-finite values by t = 16.7).
