@@ -59,6 +59,36 @@ TEST_CASE("ZFM mesh: a disk meshed by CGAL keeps its area and the angle bound", 
   CHECK(std::fabs(ring_area / (M_PI * (0.09 - 0.0225)) - 1) < 3e-3);
 }
 
+TEST_CASE("ZFM re-mesh: a folded boundary with a crushed edge is made simple before CGAL sees it", "[zfm]") {
+  // A square whose top edge folds over itself (points 2..5 make a bow tie) and carries
+  // an edge of 1e-3; the square's corner 0 is locked, as a node on a domain side is.
+  Loop loop{{0, 0}, {1, 0}, {1, 1}, {0.4, 1.2}, {0.6, 1.2}, {0.0, 1.0}, {0.0, 0.9995}};
+  std::vector<bool> locked{true, false, false, false, false, false, false};
+  Loop clean = clean_loop(loop, locked, 0.01);
+  auto crosses = [](const Loop& l) {
+    auto orient = [](const Point2& p, const Point2& q, const Point2& r) {
+      return (q.x() - p.x()) * (r.y() - p.y()) - (q.y() - p.y()) * (r.x() - p.x());
+    };
+    const size_t n = l.size();
+    for (size_t i = 0; i < n; ++i)
+      for (size_t j = i + 2; j < n; ++j) {
+        if ((j + 1) % n == i) continue;
+        const Point2 &a = l[i], &b = l[i + 1], &c = l[j], &d = l[(j + 1) % n];
+        if (orient(a, b, c) * orient(a, b, d) < 0 && orient(c, d, a) * orient(c, d, b) < 0) return true;
+      }
+    return false;
+  };
+  REQUIRE(crosses(loop));
+  CHECK_FALSE(crosses(clean));
+  // the crushed edge's second node and the fold's two nodes are gone: the square is left
+  REQUIRE(clean.size() == 4);
+  CHECK(clean[0] == Point2(0, 0));
+  CHECK(clean[3] == Point2(0, 1));
+  double shortest = 1e9;
+  for (size_t k = 0; k < clean.size(); ++k) shortest = std::min(shortest, (clean[k] - clean[(k + 1) % clean.size()]).norm());
+  CHECK(shortest >= 0.01);
+}
+
 TEST_CASE("ZZ recovery: exact for a linear field, one order above the element values for a quadratic", "[zfm]") {
   auto linear = [](double x, double y) { return 1.5 - 2.0 * x + 0.7 * y; };
   auto quadratic = [](double x, double y) { return std::sin(2 * x) * std::cos(3 * y) + x * y; };

@@ -128,6 +128,52 @@ std::vector<Loop> shape_boundary(const Shape& region, const Grid& grid, double h
   return loops;
 }
 
+namespace {
+
+/// True when segments ab and cd cross at a point inside both.
+bool segments_cross(const Point2& a, const Point2& b, const Point2& c, const Point2& d) {
+  auto orient = [](const Point2& p, const Point2& q, const Point2& r) {
+    return (q.x() - p.x()) * (r.y() - p.y()) - (q.y() - p.y()) * (r.x() - p.x());
+  };
+  return orient(a, b, c) * orient(a, b, d) < 0 && orient(c, d, a) * orient(c, d, b) < 0;
+}
+
+}  // namespace
+
+Loop clean_loop(const Loop& loop, const std::vector<bool>& locked, double min_edge) {
+  std::vector<size_t> kept;
+  for (size_t k = 0; k < loop.size(); ++k) {
+    if (!kept.empty() && (loop[k] - loop[kept.back()]).norm() < min_edge) {
+      if (locked[k] && !locked[kept.back()]) kept.back() = k;
+      continue;
+    }
+    kept.push_back(k);
+  }
+  while (kept.size() > 3 && (loop[kept.front()] - loop[kept.back()]).norm() < min_edge) {
+    if (locked[kept.back()] && !locked[kept.front()]) kept.front() = kept.back();
+    kept.pop_back();
+  }
+  Loop out;
+  for (size_t k : kept) out.push_back(loop[k]);
+  for (bool crossed = true; crossed && out.size() > 3;) {
+    crossed = false;
+    const size_t n = out.size();
+    for (size_t i = 0; i < n && !crossed; ++i)
+      for (size_t j = i + 2; j < n && !crossed; ++j) {
+        if ((j + 1) % n == i) continue;  // neighbours share a point
+        if (!segments_cross(out[i], out[i + 1], out[j], out[(j + 1) % n])) continue;
+        // the arc i+1..j, or the rest j+1..i, whichever is shorter, goes
+        crossed = true;
+        if (j - i <= n - (j - i)) out.erase(out.begin() + static_cast<long>(i) + 1, out.begin() + static_cast<long>(j) + 1);
+        else {
+          out.erase(out.begin() + static_cast<long>(j) + 1, out.end());
+          out.erase(out.begin(), out.begin() + static_cast<long>(i) + 1);
+        }
+      }
+  }
+  return out;
+}
+
 TriangleMesh mesh_loops(const std::vector<Loop>& loops, const std::function<bool(const Point2&)>& inside, double h,
                         double min_angle_degrees) {
   Cdt cdt;

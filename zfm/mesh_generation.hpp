@@ -26,6 +26,14 @@ using Loop = std::vector<Point2>;
 /// The loops of `region` clipped to the grid's domain, resampled at spacing about h.
 std::vector<Loop> shape_boundary(const Shape& region, const Grid& grid, double h);
 
+/// A deformed boundary made fit to re-mesh: nodes closer than `min_edge` to the last kept
+/// one are dropped (unless `locked`, e.g. on a domain side, when the other one goes),
+/// and where two edges cross, the shorter arc between them is cut out, until the loop is
+/// simple. A soft solid's boundary can fold (the droplet's sphere, its pole dented by a
+/// jet, had boundary edges of 0.01 h): CGAL refuses crossing constraints and refines a
+/// tiny edge into a cluster of slivers. `locked` has one flag per point.
+Loop clean_loop(const Loop& loop, const std::vector<bool>& locked, double min_edge);
+
 /// Triangulates the loops; keeps the triangles whose centroid satisfies `inside`.
 /// x = X = the node positions; `side` is left empty (mark_sides fills it).
 TriangleMesh mesh_loops(const std::vector<Loop>& loops, const std::function<bool(const Point2&)>& inside, double h,

@@ -353,6 +353,21 @@ void ZfmSolid::maintain_quality(Body& b, double t) {
                              ", below solid.remesh_quality = " + std::to_string(settings_.remesh_quality) +
                              ", and solid.remesh = false");
   remesh(b);
+  // The new nodes' reference positions come from the old mesh; where that was crushed
+  // (the droplet's sphere, its pole drawn onto the axis by the collapsing neck), they
+  // can give an element no reference area: the solid is torn, and the run stops here
+  // rather than in the next linear solve.
+  for (size_t e = 0; e < b.mesh.elements(); ++e) {
+    ElementStrain st = element_strain(b.mesh, e, grid_.axisymmetric());
+    const Eigen::Matrix2d B = st.A * st.A.transpose();
+    double lambda = principal_stretch(B(0, 0), B(0, 1), B(1, 1), st.hoop * st.hoop);
+    if (!(lambda < max_remesh_stretch))
+      throw std::runtime_error("ZFM: after re-meshing body '" + b.spec.name + "' at t = " + std::to_string(t) +
+                               ", element " + std::to_string(e) + " has " +
+                               (std::isfinite(lambda) ? "a stretch of " + std::to_string(lambda) : std::string("no area")) +
+                               " against its transferred reference shape (the old mesh was crushed there; quality " +
+                               std::to_string(q) + " before)");
+  }
   set_topology(b);
   ++b.remeshes;
   b.velocity_prev.clear();
@@ -369,10 +384,13 @@ void ZfmSolid::remesh(Body& b) const {
   for (const auto& e : edges) {
     if (used[e[0]]) continue;
     Loop loop;
+    std::vector<bool> on_side;
     for (int n = e[0]; !used[n]; n = next.at(n)) {
       used[n] = true;
       loop.push_back(old.x[n]);
+      on_side.push_back(old.side[n] != 0);
     }
+    loop = clean_loop(loop, on_side, 0.2 * h_);
     if (loop.size() >= 3) loops.push_back(std::move(loop));
   }
   // Point location in the old mesh through a bucket grid of its triangles.
@@ -427,8 +445,13 @@ void ZfmSolid::remesh(Body& b) const {
   if (m.elements() == 0) throw std::runtime_error("ZFM: re-meshing body '" + b.spec.name + "' gave no triangle");
   for (size_t n = 0; n < m.nodes(); ++n) {
     std::array<double, 3> l{};
-    int e = locate(m.x[n], l).first;
+    auto [e, inside_by] = locate(m.x[n], l);
     if (e < 0) throw std::runtime_error("ZFM: re-meshing body '" + b.spec.name + "': a new node lies outside the old mesh");
+    if (inside_by < 0) {  // outside the old mesh (a fold cut from the boundary): its nearest element's value
+      double sum = 0;
+      for (double& c : l) sum += (c = std::max(c, 0.0));
+      for (double& c : l) c /= sum;
+    }
     const auto& t = old.tri[e];
     m.X[n] = l[0] * old.X[t[0]] + l[1] * old.X[t[1]] + l[2] * old.X[t[2]];
   }

@@ -128,6 +128,9 @@ class ZfmSolid final : public SolidModel {
   void refresh(Body& b);
   void update_signed_distance(Body& b);
   void update_stress(Body& b);
+  /// A re-meshed element stretched further than this from its transferred reference
+  /// shape stops the run (a continuum is not stretched a hundredfold).
+  static constexpr double max_remesh_stretch = 100.0;
   void maintain_quality(Body& b, double t);
   void remesh(Body& b) const;
   void fill_velocity_ghosts(CellField& uc, CellField& vc) const;
