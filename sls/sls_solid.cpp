@@ -138,7 +138,10 @@ CellStress SlsSolid::stress(size_t k) const {
   // pinch-off jet, had a hoop stretch of 37 two cells outside, under the coupling force.
   // The stress there is the interior's, extended constant along the normal over the
   // force's support and the divergence stencil beyond it, so div(chi sigma) carries the
-  // interface's own stress (eq. 20's sigma . n delta). A linear extension went unstable.
+  // interface's own stress (eq. 20's sigma . n delta). A linear extension went unstable;
+  // extending the hoop stress alone, the droplet blew up at t = 59.8 us. On the cavity
+  // the SLS wall's interface comes nearer ZFM's (0.238 against 0.248 dx at 51^2, t = 20)
+  // and its volume change grows (3.5e-3 against 2.6e-3 at 101^2, t = 69.6).
   const double band = eps_ + 2 * grid_.min_spacing();
   const int sweeps = 2 * static_cast<int>(std::ceil(band / grid_.min_spacing())) + 2;
   const LevelSetTools::GhostFill odd_on_axis = [this](CellField& f) {

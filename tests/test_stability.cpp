@@ -255,7 +255,14 @@ TEST_CASE("The droplet case, coarse: both back-ends complete and agree (does not
     Simulation sim(sc, make_solid(sc));
     Curve c;
     while (sim.time() < sc.t_end - 1e-9) {
-      StepRecord r = sim.step(sim.next_dt());
+      StepRecord r;
+      try {
+        r = sim.step(sim.next_dt());
+      } catch (const std::exception& e) {  // a failed re-mesh, a non-finite solve
+        c.completed = false;
+        std::printf("droplet %s: stopped at t = %.2f us: %s\n", backend.c_str(), sim.time(), e.what());
+        break;
+      }
       if (!std::isfinite(r.max_velocity) || r.max_velocity > 100) {
         c.completed = false;
         std::printf("droplet %s: stopped at t = %.2f us (max |u| = %.3g m/s)\n", backend.c_str(), r.t, r.max_velocity);
