@@ -1,6 +1,7 @@
 // Surface tension (balanced-force CSF on the level set): Laplace's law for a static drop,
 // planar and axisymmetric; its spurious currents under refinement; their decay with
 // gravity off; and (label long) Lamb's frequency of an oscillating drop.
+#include <Eigen/Dense>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
@@ -114,33 +115,42 @@ TEST_CASE("Balanced force with re-initialization every 2 steps: currents decay (
 TEST_CASE("Oscillating drop, n = 2, density ratio 1000: Lamb's frequency within 3 %", "[surface_tension][long]") {
   Simulation sim(test::scene("oscillating_drop"), nullptr);
   const auto& layers = dynamic_cast<const FluidLayers&>(sim.fluid());
-  // x-extent of the drop along y = 1: where phi crosses zero on the row through the centre.
-  auto extent = [&]() {
+  // The mode-2 amplitude a2 of the interface, r(theta) = r0 + a2 cos 2 theta + b2 sin 2 theta,
+  // by least squares over the cells within 1.5 dx of it, each giving r = |x - c| - phi
+  // (phi is a distance there). Its zero crossings are half periods of mode 2 alone: the
+  // x-extent on one row (the first version of this test) mixes in modes 4 and 6, and
+  // the slow growth of the drop's area (2 % over the run) moves its mean, which biased
+  // the crossings by +1.2 % of the period.
+  auto mode_2 = [&]() {
     const Grid& g = sim.grid();
     const CellField& phi = layers.level_set(0);
-    int j = g.ny / 2;  // the row just above y = 1; symmetric enough for the period
-    for (int i = g.nx - 2; i > g.nx / 2; --i)
-      if (phi(i, j) < 0 && phi(i + 1, j) >= 0) return g.x_cell(i) + g.dx * phi(i, j) / (phi(i, j) - phi(i + 1, j));
-    return 0.0;
+    Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        if (std::fabs(phi(i, j)) >= 1.5 * g.dx) continue;
+        double x = g.x_cell(i) - 1.0, y = g.y_cell(j) - 1.0, th = std::atan2(y, x);
+        Eigen::Vector3d basis(1.0, std::cos(2 * th), std::sin(2 * th));
+        normal += basis * basis.transpose();
+        rhs += basis * (std::hypot(x, y) - phi(i, j));
+      }
+    return normal.ldlt().solve(rhs)(1);
   };
-  std::vector<double> t, x;
+  std::vector<double> t{0.0}, a2{mode_2()};
   while (sim.time() < sim.scene().t_end - 1e-12) {
     sim.step(sim.next_dt());
     t.push_back(sim.time());
-    x.push_back(extent());
+    a2.push_back(mode_2());
   }
-  double mean = 0;
-  for (double v : x) mean += v;
-  mean /= static_cast<double>(x.size());
   std::vector<double> crossings;
-  for (size_t k = 1; k < x.size(); ++k)
-    if ((x[k - 1] - mean) * (x[k] - mean) < 0)
-      crossings.push_back(t[k - 1] + (t[k] - t[k - 1]) * (mean - x[k - 1]) / (x[k] - x[k - 1]));
+  for (size_t k = 1; k < a2.size(); ++k)
+    if (a2[k - 1] * a2[k] < 0) crossings.push_back(t[k - 1] + (t[k] - t[k - 1]) * a2[k - 1] / (a2[k - 1] - a2[k]));
   REQUIRE(crossings.size() >= 3);
   double period = 2.0 * (crossings.back() - crossings.front()) / static_cast<double>(crossings.size() - 1);
   const double R = 0.25, sigma = 1.0, rho_in = 1.0, rho_out = 0.001;
   double lamb = 2 * M_PI / std::sqrt(6.0 * sigma / ((rho_in + rho_out) * R * R * R));
-  std::printf("oscillating drop: period %.4f, Lamb %.4f, error %.2f %% (%zu crossings)\n", period, lamb,
-              100 * (period / lamb - 1), crossings.size());
+  std::printf("oscillating drop: mode-2 period %.4f, Lamb %.4f, error %+.2f %% (%zu zero crossings of a2; "
+              "a2 = %.4f at t = 0)\n",
+              period, lamb, 100 * (period / lamb - 1), crossings.size(), a2.front());
   CHECK(period == Approx(lamb).epsilon(0.03));
 }
