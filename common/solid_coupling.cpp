@@ -85,20 +85,7 @@ double min_density_in_solid(const Grid& grid, const CellField& phi_s, double eps
   return floor;
 }
 
-double max_stretch_in_support(const Grid& grid, const CellStress& stress, const CellField& phi_s, double eps,
-                              double mu_s, double floor) {
-  for_each_cell(grid, [&](int i, int j) {
-    if (phi_s(i, j) >= eps) return;
-    double lambda = principal_stretch(1 + stress.xx(i, j) / mu_s, stress.xy(i, j) / mu_s, 1 + stress.yy(i, j) / mu_s,
-                                      1 + stress.tt(i, j) / mu_s);
-    if (std::isfinite(lambda)) floor = std::max(floor, lambda);
-  });
-  return floor;
-}
-
-double elastic_dt(double dx, double rho, double mu_s, double stretch) {
-  return dx / (3.0 * std::max(stretch, 1.0)) * std::sqrt(rho / mu_s);
-}
+double elastic_dt(double dx, double rho, double mu_s) { return dx / 3.0 * std::sqrt(rho / mu_s); }
 
 double stress_norm(const CellStress& s, int i, int j) {
   return std::sqrt(s.xx(i, j) * s.xx(i, j) + s.yy(i, j) * s.yy(i, j) + 2 * s.xy(i, j) * s.xy(i, j) +

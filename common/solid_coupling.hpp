@@ -47,19 +47,12 @@ double max_speed_inside(const Grid& grid, const CellField& uc, const CellField& 
 /// a solid that reaches into a light fluid accelerates it by (1/rho) div(chi sigma).
 double min_density_in_solid(const Grid& grid, const CellField& phi_s, double eps, const CellField& rho, double floor);
 
-/// The largest principal stretch where the coupling force acts (phi_s < eps), from the
-/// cell stress of a neo-Hookean solid, B = A A^T = I + sigma / mu_s; at least `floor`.
-double max_stretch_in_support(const Grid& grid, const CellStress& stress, const CellField& phi_s, double eps,
-                              double mu_s, double floor = 1.0);
-
-/// Eq. (29)'s elastic term, (dx / 3) sqrt(rho / mu_s), with the modulus stiffened by the
-/// stretch: for sigma = mu_s (B - I) a perturbation of the displacement gradient changes
-/// the stress by mu_s (grad du B + B grad du^T), so in a state stretched by lambda waves
-/// travel about lambda times faster (c^2 ~ mu_s lambda^2 / rho), the hoop term near an
-/// axis included. Eq. (29) is the unstretched case lambda = 1; without the factor an
-/// explicit step that was stable at rest goes unstable once the solid stretches by the
-/// ratio of the step to the bound (the droplet's sphere, stretched by 3 at the pole).
-double elastic_dt(double dx, double rho, double mu_s, double stretch);
+/// Eq. (29)'s elastic term, (dx / 3) sqrt(rho / mu_s), for both back-ends. Its modulus
+/// is the resting one: stiffening it by the largest stretch under the coupling force
+/// (waves in a neo-Hookean solid stretched by lambda travel about lambda times faster)
+/// halved the cavity wall's step at 51^2 (stretch 1.9 at its corners), where the
+/// unstiffened step is stable, and the droplet case got through its pinch-off without it.
+double elastic_dt(double dx, double rho, double mu_s);
 
 /// Frobenius norm of the stress at one cell, the hoop component included.
 double stress_norm(const CellStress& s, int i, int j);

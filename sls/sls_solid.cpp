@@ -79,8 +79,7 @@ void SlsSolid::update_signed_distance(Body& b, bool keep_far, double max_move) c
 double SlsSolid::max_stable_dt() const {
   double dt = std::numeric_limits<double>::infinity();
   for (size_t k = 0; k < bodies_.size(); ++k)
-    dt = std::min(dt, elastic_dt(grid_.min_spacing(), bodies_[k].rho_seen, bodies_[k].spec.shear_modulus,
-                                 bodies_[k].stretch_seen));
+    dt = std::min(dt, elastic_dt(grid_.min_spacing(), bodies_[k].rho_seen, bodies_[k].spec.shear_modulus));
   return dt;
 }
 
@@ -136,13 +135,28 @@ CellStress SlsSolid::stress(size_t k) const {
   // Outside (phi_s >= 0) the map is an extrapolation, and near an axis r / X is singular
   // where it reaches X = 0 at r > 0: the droplet's sphere, its pole flattened by the
   // pinch-off jet, had a hoop stretch of 37 two cells outside, under the coupling force.
-  // The stress there is the interior's, extended constant along the normal over the
-  // force's support and the divergence stencil beyond it, so div(chi sigma) carries the
-  // interface's own stress (eq. 20's sigma . n delta). A linear extension went unstable;
-  // extending the hoop stress alone, the droplet blew up at t = 59.8 us. On the cavity
-  // the SLS wall's interface comes nearer ZFM's (0.238 against 0.248 dx at 51^2, t = 20)
-  // and its volume change grows (3.5e-3 against 2.6e-3 at 101^2, t = 69.6).
+  // A cell outside stretched more than twice as far as any cell inside takes the
+  // interior's stress, extended constant along the normal (over the force's support and
+  // the divergence stencil beyond it); the others keep the map's, as the paper has it
+  // (on the 51^2 cavity no cell is replaced). Replacing every cell stretched beyond the
+  // interior's largest raised the cavity wall's velocity at t = 69.6 from 1.5e-4 to
+  // 6.6e-4; extending the stress everywhere outside, to 1.6e-3 and its volume change
+  // from 5.2e-3 to 7.2e-3; a linear extension, or the hoop stress alone, did not get
+  // the droplet through.
   const double band = eps_ + 2 * grid_.min_spacing();
+  auto stretch_at = [&](int i, int j) {
+    return principal_stretch(1 + xx(i, j) / mu, xy(i, j) / mu, 1 + yy(i, j) / mu, 1 + tt(i, j) / mu);
+  };
+  double inside = 1.0;
+  for_each_cell(grid_, [&](int i, int j) {
+    if (b.phi_s(i, j) < 0) inside = std::max(inside, stretch_at(i, j));
+  });
+  std::vector<std::pair<int, int>> wild;
+  for_each_cell(grid_, [&](int i, int j) {
+    double p = b.phi_s(i, j);
+    if (p >= 0 && p < band && !(stretch_at(i, j) <= 2 * inside)) wild.emplace_back(i, j);
+  });
+  if (wild.empty()) return s;
   const int sweeps = 2 * static_cast<int>(std::ceil(band / grid_.min_spacing())) + 2;
   const LevelSetTools::GhostFill odd_on_axis = [this](CellField& f) {
     bc_.fill_ghosts(f);
@@ -150,8 +164,15 @@ CellStress SlsSolid::stress(size_t k) const {
     for (int k = 1; k <= CellField::ghost; ++k)
       for (int j = -CellField::ghost; j < grid_.ny + CellField::ghost; ++j) f(-k, j) = -f(k - 1, j);
   };
-  for (CellField* c : {&xx, &yy, &tt}) tools_.extend(b.phi_s, *c, band, sweeps);
-  tools_.extend(b.phi_s, xy, band, sweeps, false, odd_on_axis);  // sigma_rz is odd in r
+  CellStress e = s;
+  for (CellField* c : {&e.xx, &e.yy, &e.tt}) tools_.extend(b.phi_s, *c, band, sweeps);
+  tools_.extend(b.phi_s, e.xy, band, sweeps, false, odd_on_axis);  // sigma_rz is odd in r
+  for (auto [i, j] : wild) {
+    xx(i, j) = e.xx(i, j);
+    yy(i, j) = e.yy(i, j);
+    xy(i, j) = e.xy(i, j);
+    tt(i, j) = e.tt(i, j);
+  }
   return s;
 }
 
@@ -171,7 +192,6 @@ void SlsSolid::add_coupling_force(const FluidState& state, VelocityField& accel)
     const CellStress s = stress(k);
     add_coupling(grid_, bc_, s, b.phi_s, eps_, state.density, split_coupling_, accel);
     b.rho_seen = min_density_in_solid(grid_, b.phi_s, eps_, state.density, b.spec.density);
-    b.stretch_seen = max_stretch_in_support(grid_, s, b.phi_s, eps_, b.spec.shear_modulus);
   }
 }
 

@@ -23,14 +23,14 @@
 ///
 /// Stress (eq. 5, 6, 19): A^-1 = I - grad xi by central differences, A = (A^-1)^-1,
 ///   sigma = mu_s (A A^T - I);  axisymmetric, the hoop stretch A_tt = r / (r - xi_r)
-///   gives sigma_tt = mu_s (A_tt^2 - 1). Inside (phi_s < 0) from the map; outside, over
-///   the coupling force's support, the interior stress extended constant along the
-///   normal (the map there is an extrapolation: see stress()).
+///   gives sigma_tt = mu_s (A_tt^2 - 1). Outside (phi_s >= 0), where the map is an
+///   extrapolation, a cell stretched further than any inside takes the interior stress
+///   extended along the normal (see stress()).
 /// Coupling (eq. 4, 10, 20): chi B + F_sf = (1/rho) div(chi sigma), chi = 1 - H(phi_s),
 ///   in conservative form, or split term by term with solid.coupling = "split"; both in
 ///   common/solid_coupling.hpp, shared with ZFM.
 /// Time step (eq. 29): (dx / 3) sqrt(rho_s / mu_s), rho_s the lightest density under the
-///   coupling force, mu_s stiffened by the largest stretch there (elastic_dt).
+///   coupling force (elastic_dt).
 #include <array>
 #include <functional>
 #include <limits>
@@ -68,10 +68,9 @@ class SlsSolid final : public SolidModel {
     int fine_nx = 0, fine_ny = 0;
     double fine_dx = 0, fine_dy = 0;
     double volume0 = 0;
-    /// the smallest density and the largest stretch under the coupling force at the last
-    /// add_coupling_force (min_density_in_solid, max_stretch_in_support), for the elastic
-    /// term of eq. (29) (elastic_dt)
-    mutable double rho_seen = 1.0, stretch_seen = 1.0;
+    /// the smallest density under the coupling force at the last add_coupling_force
+    /// (min_density_in_solid), for the elastic term of eq. (29) (elastic_dt)
+    mutable double rho_seen = 1.0;
   };
   double reference_distance(const Body& b, double X, double Y) const;
   /// phi_s = phi0_s(X, Y), re-initialized; with keep_far (after an advance), cells beyond

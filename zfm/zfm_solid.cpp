@@ -60,8 +60,7 @@ ZfmSolid::ZfmSolid(const Scene& scene)
 double ZfmSolid::max_stable_dt() const {
   double dt = std::numeric_limits<double>::infinity();
   for (size_t k = 0; k < bodies_.size(); ++k)
-    dt = std::min(dt, elastic_dt(grid_.min_spacing(), bodies_[k].rho_seen, bodies_[k].spec.shear_modulus,
-                                 bodies_[k].stretch_seen));
+    dt = std::min(dt, elastic_dt(grid_.min_spacing(), bodies_[k].rho_seen, bodies_[k].spec.shear_modulus));
   return dt;
 }
 
@@ -270,7 +269,6 @@ void ZfmSolid::add_coupling_force(const FluidState& state, VelocityField& accel)
   for (const Body& b : bodies_) {
     add_coupling(grid_, bc_, b.cell_stress, b.phi_s, eps_, state.density, split_coupling_, accel);
     b.rho_seen = min_density_in_solid(grid_, b.phi_s, eps_, state.density, b.spec.density);
-    b.stretch_seen = max_stretch_in_support(grid_, b.cell_stress, b.phi_s, eps_, b.spec.shear_modulus);
   }
 }
 

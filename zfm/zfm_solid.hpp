@@ -119,10 +119,9 @@ class ZfmSolid final : public SolidModel {
     std::vector<std::pair<int, std::array<double, 3>>> covering;
     double last_correction = 0, last_volume_error = 0;
     int remeshes = 0;
-    /// the smallest density and the largest stretch under the coupling force at the last
-    /// add_coupling_force (min_density_in_solid, max_stretch_in_support), for the elastic
-    /// term of eq. (29) (elastic_dt)
-    mutable double rho_seen = 1.0, stretch_seen = 1.0;
+    /// the smallest density under the coupling force at the last add_coupling_force
+    /// (min_density_in_solid), for the elastic term of eq. (29) (elastic_dt)
+    mutable double rho_seen = 1.0;
   };
   void set_topology(Body& b) const;
   void refresh(Body& b);
