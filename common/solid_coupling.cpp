@@ -98,4 +98,8 @@ double principal_stretch(double b11, double b12, double b22, double btt) {
   return std::sqrt(std::max(lambda, btt));
 }
 
+double principal_stretch(const CellStress& s, int i, int j, double mu_s) {
+  return principal_stretch(1 + s.xx(i, j) / mu_s, s.xy(i, j) / mu_s, 1 + s.yy(i, j) / mu_s, 1 + s.tt(i, j) / mu_s);
+}
+
 }  // namespace fsiv

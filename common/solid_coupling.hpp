@@ -62,4 +62,7 @@ double stress_norm(const CellStress& s, int i, int j);
 /// (1 when planar), whichever is larger.
 double principal_stretch(double b11, double b12, double b22, double btt = 1.0);
 
+/// The same at one cell of a neo-Hookean solid's stress, B = I + sigma / mu_s.
+double principal_stretch(const CellStress& s, int i, int j, double mu_s);
+
 }  // namespace fsiv

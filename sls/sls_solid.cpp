@@ -93,11 +93,9 @@ void SlsSolid::fill_displacement_ghosts(CellField& xi, int component) const {
   // A solid attached to a no-slip wall does not move there: xi = 0 on the wall, odd
   // ghosts. On the axis the radial displacement is odd (xi_r = 0 there) and the axial
   // one even. Elsewhere the boundary rule for cells (zero gradient, or periodic).
-  bc_.fill_ghosts(xi);
+  if (component == 0) fill_odd_on_axis(xi);
+  else bc_.fill_ghosts(xi);
   const int G = CellField::ghost;
-  if (component == 0 && bc_.side(Side::left).kind == BoundaryKind::axis)
-    for (int k = 1; k <= G; ++k)
-      for (int j = -G; j < grid_.ny + G; ++j) xi(-k, j) = -xi(k - 1, j);
   for (int k = 1; k <= G; ++k) {
     if (bc_.side(Side::left).kind == BoundaryKind::no_slip)
       for (int j = -G; j < grid_.ny + G; ++j) xi(-k, j) = -xi(k - 1, j);
@@ -108,6 +106,13 @@ void SlsSolid::fill_displacement_ghosts(CellField& xi, int component) const {
     if (bc_.side(Side::top).kind == BoundaryKind::no_slip)
       for (int i = -G; i < grid_.nx + G; ++i) xi(i, grid_.ny - 1 + k) = -xi(i, grid_.ny - k);
   }
+}
+
+void SlsSolid::fill_odd_on_axis(CellField& f) const {
+  bc_.fill_ghosts(f);
+  if (bc_.side(Side::left).kind != BoundaryKind::axis) return;
+  for (int k = 1; k <= CellField::ghost; ++k)
+    for (int j = -CellField::ghost; j < grid_.ny + CellField::ghost; ++j) f(-k, j) = -f(k - 1, j);
 }
 
 CellStress SlsSolid::stress(size_t k) const {
@@ -144,29 +149,20 @@ CellStress SlsSolid::stress(size_t k) const {
   // from 5.2e-3 to 7.2e-3; a linear extension, or the hoop stress alone, did not get
   // the droplet through.
   const double band = eps_ + 2 * grid_.min_spacing();
-  auto stretch_at = [&](int i, int j) {
-    return principal_stretch(1 + xx(i, j) / mu, xy(i, j) / mu, 1 + yy(i, j) / mu, 1 + tt(i, j) / mu);
-  };
   double inside = 1.0;
   for_each_cell(grid_, [&](int i, int j) {
-    if (b.phi_s(i, j) < 0) inside = std::max(inside, stretch_at(i, j));
+    if (b.phi_s(i, j) < 0) inside = std::max(inside, principal_stretch(s, i, j, mu));
   });
   std::vector<std::pair<int, int>> wild;
   for_each_cell(grid_, [&](int i, int j) {
     double p = b.phi_s(i, j);
-    if (p >= 0 && p < band && !(stretch_at(i, j) <= 2 * inside)) wild.emplace_back(i, j);
+    if (p >= 0 && p < band && !(principal_stretch(s, i, j, mu) <= 2 * inside)) wild.emplace_back(i, j);
   });
   if (wild.empty()) return s;
   const int sweeps = 2 * static_cast<int>(std::ceil(band / grid_.min_spacing())) + 2;
-  const LevelSetTools::GhostFill odd_on_axis = [this](CellField& f) {
-    bc_.fill_ghosts(f);
-    if (bc_.side(Side::left).kind != BoundaryKind::axis) return;
-    for (int k = 1; k <= CellField::ghost; ++k)
-      for (int j = -CellField::ghost; j < grid_.ny + CellField::ghost; ++j) f(-k, j) = -f(k - 1, j);
-  };
   CellStress e = s;
   for (CellField* c : {&e.xx, &e.yy, &e.tt}) tools_.extend(b.phi_s, *c, band, sweeps);
-  tools_.extend(b.phi_s, e.xy, band, sweeps, false, odd_on_axis);  // sigma_rz is odd in r
+  tools_.extend(b.phi_s, e.xy, band, sweeps, false, [this](CellField& f) { fill_odd_on_axis(f); });  // sigma_rz
   for (auto [i, j] : wild) {
     xx(i, j) = e.xx(i, j);
     yy(i, j) = e.yy(i, j);
@@ -189,8 +185,7 @@ void SlsSolid::set_displacement(size_t k, const std::function<std::array<double,
 void SlsSolid::add_coupling_force(const FluidState& state, VelocityField& accel) const {
   for (size_t k = 0; k < bodies_.size(); ++k) {
     const Body& b = bodies_[k];
-    const CellStress s = stress(k);
-    add_coupling(grid_, bc_, s, b.phi_s, eps_, state.density, split_coupling_, accel);
+    add_coupling(grid_, bc_, stress(k), b.phi_s, eps_, state.density, split_coupling_, accel);
     b.rho_seen = min_density_in_solid(grid_, b.phi_s, eps_, state.density, b.spec.density);
   }
 }
@@ -247,10 +242,7 @@ SolidDiagnostics SlsSolid::diagnostics(bool with_interface) const {
       if (b.phi_s(i, j) >= 0) return;
       d.max_stress = std::max(d.max_stress, stress_norm(s, i, j));
       d.max_displacement = std::max(d.max_displacement, std::hypot(b.xi_x(i, j), b.xi_y(i, j)));
-      // B = A A^T = I + sigma / mu_s
-      const double mu = b.spec.shear_modulus;
-      d.max_stretch = std::max(d.max_stretch, principal_stretch(1 + s.xx(i, j) / mu, s.xy(i, j) / mu,
-                                                                1 + s.yy(i, j) / mu, 1 + s.tt(i, j) / mu));
+      d.max_stretch = std::max(d.max_stretch, principal_stretch(s, i, j, b.spec.shear_modulus));
     });
     if (!with_interface) continue;
     auto lines = zero_contours(grid_, b.phi_s);

@@ -79,6 +79,9 @@ class SlsSolid final : public SolidModel {
                               double max_move = std::numeric_limits<double>::infinity()) const;
   /// Ghosts of the displacement component 0 (x or r) or 1 (y or z).
   void fill_displacement_ghosts(CellField& xi, int component) const;
+  /// The boundary rule's ghosts, then odd across an axis: for a field that vanishes there
+  /// (a radial component, sigma_rz).
+  void fill_odd_on_axis(CellField& f) const;
 
   Grid grid_;
   BoundaryConditions bc_;

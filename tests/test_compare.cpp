@@ -130,6 +130,15 @@ std::pair<int, std::string> run_gate_file(const std::string& file, const std::st
   return {rc, read_text(dir + "/gates.xml")};
 }
 
+/// Checks that `fsiv gate` exited 1 with one failing gate, `name`; its position in the XML.
+size_t only_failure(int rc, const std::string& xml, const std::string& name) {
+  CHECK(rc == exit_check_failed);
+  CHECK(xml.find("failures=\"1\"") != std::string::npos);
+  size_t at = xml.find("name=\"" + name + "\"");
+  REQUIRE(at != std::string::npos);
+  return at;
+}
+
 }  // namespace
 
 TEST_CASE("fsiv converge on the Couette sandwich: order >= 0.9 for both back-ends", "[compare]") {
@@ -163,10 +172,7 @@ TEST_CASE("fsiv gate: one passing and one failing gate exit 1 and the JUnit XML 
                        << "\"\nbackend = \"pair\"\nset = [\"grid.ny=16\", \"grid.nx=4\", \"time.end=0.5\", \"output.interval=0.25\"]\n"
                        << "metric = \"interface_hausdorff_dx\"\nmax = 1e-9\n";
   auto [rc, xml] = run_gate_file(gates, dir);
-  CHECK(rc == exit_check_failed);
-  CHECK(xml.find("failures=\"1\"") != std::string::npos);
-  auto failing = xml.find("name=\"interfaces identical\"");
-  REQUIRE(failing != std::string::npos);
+  auto failing = only_failure(rc, xml, "interfaces identical");
   CHECK(xml.find("<failure", failing) != std::string::npos);
   CHECK(xml.find("<failure") > xml.find("name=\"couette completes\""));
 
@@ -196,10 +202,7 @@ TEST_CASE("fsiv gate: divide_by and two-sided bounds, and gates on the same run 
                        << gate("other run", "\"grid.ny=8\", \"grid.nx=4\", \"time.end=0.5\"",
                                "divide_by = \"base\"\nmin = 2\nmax = 3");
   auto [rc, xml] = run_gate_file(gates, dir);
-  CHECK(rc == exit_check_failed);
-  CHECK(xml.find("failures=\"1\"") != std::string::npos);
-  auto failing = xml.find("name=\"other run\"");
-  REQUIRE(failing != std::string::npos);
+  auto failing = only_failure(rc, xml, "other run");
   CHECK(xml.find("bound in [2, 3]", failing) != std::string::npos);
   CHECK(std::filesystem::exists(dir + "/runs/base/run.h5"));
   CHECK_FALSE(std::filesystem::exists(dir + "/runs/same_run/run.h5"));  // it read base's run
