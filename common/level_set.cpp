@@ -168,10 +168,21 @@ void LevelSetTools::extend(const CellField& phi, CellField& q, double band, int 
   CellField qn(grid_);
   if (linear) {  // the normal derivative inside, then extended constant
     ghosts(q);
+    // From inside values only: a neighbour outside holds what the caller left there (for
+    // SLS's map, an advected extrapolation about to be replaced), and a slope read
+    // through it fed that error back into the solid. Beside the interface the difference
+    // is one-sided into the region, second order where two cells are inside, first order
+    // otherwise; a linear field is reproduced either way.
+    auto slope = [&](int i, int j, int di, int dj, double h) {
+      const bool minus = phi(i - di, j - dj) < 0, plus = phi(i + di, j + dj) < 0;
+      if (plus == minus) return (q(i + di, j + dj) - q(i - di, j - dj)) / (2 * h);
+      const int s = plus ? 1 : -1, i1 = i + s * di, j1 = j + s * dj, i2 = i1 + s * di, j2 = j1 + s * dj;
+      if (phi(i2, j2) < 0) return s * (4 * q(i1, j1) - 3 * q(i, j) - q(i2, j2)) / (2 * h);
+      return s * (q(i1, j1) - q(i, j)) / h;
+    };
     for_each_cell(grid_, [&](int i, int j) {
       double nx, ny;
-      if (phi(i, j) < 0 && normal(i, j, nx, ny))
-        qn(i, j) = nx * (q(i + 1, j) - q(i - 1, j)) / (2 * grid_.dx) + ny * (q(i, j + 1) - q(i, j - 1)) / (2 * grid_.dy);
+      if (phi(i, j) < 0 && normal(i, j, nx, ny)) qn(i, j) = nx * slope(i, j, 1, 0, grid_.dx) + ny * slope(i, j, 0, 1, grid_.dy);
     });
     for (int it = 0; it < iterations; ++it) sweep(qn, nullptr);
     ghosts(qn);

@@ -203,8 +203,8 @@ void SlsSolid::advance(const FluidState& state, double dt) {
     const LevelSetTools::GhostFill radial = [this](CellField& f) { fill_displacement_ghosts(f, 0); };
     const LevelSetTools::GhostFill axial = [this](CellField& f) { fill_displacement_ghosts(f, 1); };
     CellField ue = uc, ve = vc;  // the extended velocity
-    tools_.extend(b.phi_s, ue, band, sweeps, false, radial);
-    tools_.extend(b.phi_s, ve, band, sweeps, false, axial);
+    tools_.extend(b.phi_s, ue, band, sweeps, true, radial);
+    tools_.extend(b.phi_s, ve, band, sweeps, true, axial);
     auto velocity_at = [&](double, CellField& u, CellField& v) {
       u = ue;
       v = ve;
@@ -219,8 +219,10 @@ void SlsSolid::advance(const FluidState& state, double dt) {
     for_each_cell(grid_, [&](int i, int j) {
       if (b.phi_s(i, j) >= band) b.xi_x(i, j) = b.xi_y(i, j) = 0.0;
     });
-    double umax = 0;
-    for_each_cell(grid_, [&](int i, int j) { umax = std::max(umax, std::hypot(ue(i, j), ve(i, j))); });
+    double umax = 0;  // the solid's speed: a linear extension grows without bound far out in the band
+    for_each_cell(grid_, [&](int i, int j) {
+      if (b.phi_s(i, j) < grid_.min_spacing()) umax = std::max(umax, std::hypot(ue(i, j), ve(i, j)));
+    });
     update_signed_distance(b, true, umax * dt + grid_.min_spacing());
   }
 }

@@ -15,10 +15,14 @@
 /// The map moves with the extended velocity (METHOD.md "Advancing interfaces"): the
 /// fluid velocity inside the solid, extrapolated along the normal into a band of
 /// `band_cells` cells outside (PDE extension, level_set.hpp), and xi is extended after
-/// each step, linearly (its normal derivative first, Aslam 2004), since the gradient of
-/// xi is the strain: a constant extension put kinks into the WENO stencils that reach
-/// into the band, and the error flowed upwind into the solid. So the fluid's
-/// circulation outside does not distort the map near the interface. Beyond the band the map is reset to the identity (xi = 0):
+/// each step the same way. Both extensions are linear (the normal derivative first,
+/// Aslam 2004), since the gradient of xi is the strain: a constant extension of xi put
+/// kinks into the WENO stencils that reach into the band, and the error flowed upwind
+/// into the solid; a constant extension of the velocity shears the band against the
+/// solid within each step, and the error reached the solid the same way (a disk in
+/// rigid rotation, 64^2: max |sigma| / mu_s 0.066 with it, 0.028 without). So the fluid's
+/// circulation outside does not distort the map near the interface. Beyond the band the
+/// map is reset to the identity (xi = 0):
 /// it is never used there, and tracked it winds up without bound in a vortex.
 ///
 /// Stress (eq. 5, 6, 19): A^-1 = I - grad xi by central differences, A = (A^-1)^-1,

@@ -1,8 +1,11 @@
-// The SLS back-end against the exact periodic state of the Couette sandwich
-// (data/scenes/couette_elastic_layer.toml; Sugiyama et al. 2011).
+// The SLS back-end: the exact periodic state of the Couette sandwich
+// (data/scenes/couette_elastic_layer.toml; Sugiyama et al. 2011), the two coupling
+// forms, rigid rotation (data/scenes/disk_rigid_rotation.toml) and the elastic-wall cavity.
 #include <catch2/catch.hpp>
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "sls_solid.hpp"
 #include "solid_factory.hpp"
@@ -86,8 +89,13 @@ end = 1.0
   }
 }
 
-TEST_CASE("SLS rigid rotation: no stress, no area drift (does not hold yet)", "[sls][long]") {
-  for (int n : {64, 128}) {
+namespace {
+
+/// Max |sigma| / mu_s over one turn of the rigid rotation at each grid, and the area drift
+/// at the end of the turn.
+std::vector<std::array<double, 2>> rotation_stress(const std::vector<int>& grids) {
+  std::vector<std::array<double, 2>> out;
+  for (int n : grids) {
     Scene sc = test::scene("disk_rigid_rotation", {"grid.nx=" + std::to_string(n), "grid.ny=" + std::to_string(n)});
     Simulation sim(sc, make_solid(sc));
     double worst = 0;
@@ -96,12 +104,27 @@ TEST_CASE("SLS rigid rotation: no stress, no area drift (does not hold yet)", "[
       worst = std::max(worst, sim.solid().diagnostics(false).max_stress);
     }
     double drift = sim.solid().diagnostics(false).volume_change;
-    std::printf("rigid rotation %d^2: max |sigma| / mu_s = %.3e, area drift %.3e\n", n, worst, drift);
-    if (n == 128) {
-      CHECK(worst <= 1e-2);
-      CHECK(std::fabs(drift) <= 1e-3);
-    }
+    std::printf("SLS rigid rotation %d^2: max |sigma| / mu_s = %.3e, area drift %.3e\n", n, worst, drift);
+    out.push_back({worst, drift});
   }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("SLS rigid rotation: the stress falls at second order from 32 to 64 cells", "[sls]") {
+  auto r = rotation_stress({32, 64});
+  double p = test::order(r[0][0], r[1][0]);
+  std::printf("  order of max |sigma| %.3f\n", p);
+  CHECK(p >= 1.5);
+  CHECK(p <= 3.0);
+}
+
+TEST_CASE("SLS rigid rotation: no stress, no area drift at 128 cells", "[sls][long]") {
+  auto r = rotation_stress({64, 128});
+  CHECK(r[1][0] <= 1e-2);
+  CHECK(r[1][0] < r[0][0]);
+  CHECK(std::fabs(r[1][1]) <= 1e-3);
 }
 
 TEST_CASE("SLS elastic wall in the cavity: the paper's steady state (does not hold yet)", "[sls][long]") {

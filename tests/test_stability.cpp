@@ -201,6 +201,23 @@ TEST_CASE("Thin solids: the Couette sandwich with a layer 2, 4 and 8 cells thick
   }
 }
 
+namespace {
+
+/// Runs a prescribed rigid motion to t_end: the largest max |sigma| / mu_s and the largest
+/// |relative volume change| seen on the way.
+std::pair<double, double> rigid_motion(Simulation& sim, double t_end) {
+  double stress = 0, drift = 0;
+  while (sim.time() < t_end - 1e-12) {
+    sim.step(sim.next_dt());
+    SolidDiagnostics d = sim.solid().diagnostics(false);
+    stress = std::max(stress, d.max_stress);
+    drift = std::max(drift, std::fabs(d.volume_change));
+  }
+  return {stress, drift};
+}
+
+}  // namespace
+
 TEST_CASE("Axisymmetric rigid translation along the axis: no stress and no volume drift, for either back-end",
           "[stability]") {
   // A sphere of radius 0.2 centred on the axis at z = 0.6, carried down at 0.1 for 2 time
@@ -211,13 +228,7 @@ TEST_CASE("Axisymmetric rigid translation along the axis: no stress and no volum
                             "prescribed.u=\"0\"", "prescribed.v=\"-0.1\"", "grid.nx=32", "grid.ny=32", "time.end=2",
                             "solid.backend=" + backend});
     Simulation sim(sc, make_solid(sc));
-    double stress = 0, drift = 0;
-    while (sim.time() < sc.t_end - 1e-12) {
-      sim.step(sim.next_dt());
-      SolidDiagnostics d = sim.solid().diagnostics(false);
-      stress = std::max(stress, d.max_stress);
-      drift = std::max(drift, std::fabs(d.volume_change));
-    }
+    auto [stress, drift] = rigid_motion(sim, sc.t_end);
     SolidDiagnostics d = sim.solid().diagnostics(false);
     std::printf("axisymmetric translation %s, 32^2: max |sigma| / mu_s = %.3e, volume drift %.3e, displacement %.4f\n",
                 backend.c_str(), stress, drift, d.max_displacement);
@@ -225,6 +236,25 @@ TEST_CASE("Axisymmetric rigid translation along the axis: no stress and no volum
     CHECK(stress <= 1e-2);
     CHECK(drift <= 1e-3);
     CHECK(d.max_displacement == Approx(0.2).epsilon(0.02));
+  }
+}
+
+TEST_CASE("Planar rigid translation across a periodic box: no stress and no area drift, for either back-end",
+          "[stability]") {
+  // The disk of radius 0.2 carried at (1, 1) for one time unit, once across the periodic
+  // unit box in each direction: the map is a shift, so no stress may appear.
+  for (const std::string backend : {"sls", "zfm"}) {
+    Scene sc = test::scene("disk_rigid_rotation",
+                           {"boundary.left.type=periodic", "boundary.right.type=periodic", "boundary.bottom.type=periodic",
+                            "boundary.top.type=periodic", "prescribed.u=\"1\"", "prescribed.v=\"1\"", "grid.nx=64",
+                            "grid.ny=64", "time.end=1", "solid.backend=" + backend});
+    Simulation sim(sc, make_solid(sc));
+    auto [stress, drift] = rigid_motion(sim, sc.t_end);
+    std::printf("planar translation %s, 64^2: max |sigma| / mu_s = %.3e, area drift %.3e\n", backend.c_str(), stress,
+                drift);
+    INFO(backend);
+    CHECK(stress <= 1e-2);
+    CHECK(drift <= 1e-3);
   }
 }
 
