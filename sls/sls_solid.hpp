@@ -21,7 +21,13 @@
 /// into the solid; a constant extension of the velocity shears the band against the
 /// solid within each step, and the error reached the solid the same way (a disk in
 /// rigid rotation, 64^2: max |sigma| / mu_s 0.066 with it, 0.028 without). So the fluid's
-/// circulation outside does not distort the map near the interface. Beyond the band the
+/// circulation outside does not distort the map near the interface. A cell whose phi_s
+/// crosses 0 outward has its tracked map replaced by the extrapolation, a small jump
+/// that kicks the fluid (the 101^2 cavity: max |du/dt| up to 0.11 at such steps against
+/// 2e-4 between them). Extending from phi_s < eps + dx instead, so that every cell the
+/// coupling weighs keeps its tracked map, removed the kicks but let that layer's map
+/// drift (the soft disk in a decaying vortex kept 36 % of its peak elastic energy, 0.4 %
+/// with this); blending the two kept kicks of 0.03. Beyond the band the
 /// map is reset to the identity (xi = 0):
 /// it is never used there, and tracked it winds up without bound in a vortex.
 ///

@@ -48,7 +48,6 @@ TEST_CASE("Energy, ZFM: kinetic plus elastic energy never rises in a decaying vo
   check(energy_history("zfm"));
 }
 
-TEST_CASE("Energy, SLS: kinetic plus elastic energy never rises in a decaying vortex (does not hold yet)",
-          "[energy][sls][long]") {
+TEST_CASE("Energy, SLS: kinetic plus elastic energy never rises in a decaying vortex", "[energy][sls]") {
   check(energy_history("sls"));
 }
