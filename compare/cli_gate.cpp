@@ -51,6 +51,7 @@ double run_metric(const std::string& metric, bool blew_up, const RunFacts& f) {
   if (metric == "max_velocity") return f.max_velocity;
   if (metric == "max_stress") return f.max_stress;
   if (metric == "max_displacement") return f.max_displacement;
+  if (metric == "displacement") return f.displacement_final;
   if (metric == "max_stretch") return f.max_stretch;
   if (metric == "dt_over_stable") return f.dt_over_stable;
   if (metric == "remeshes") return f.remeshes;

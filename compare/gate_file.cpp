@@ -12,7 +12,7 @@ namespace fsiv {
 
 const std::vector<std::string>& run_metrics() {
   static const std::vector<std::string> m{"completed",        "blew_up",         "volume_change",  "max_volume_change",
-                                          "max_velocity_inside", "max_velocity", "max_stress",     "max_displacement",
+                                          "max_velocity_inside", "max_velocity", "max_stress",     "max_displacement", "displacement",
                                           "max_stretch",      "dt_over_stable",  "remeshes",       "wall_s"};
   return m;
 }

@@ -17,6 +17,8 @@
 /// Metrics of one run: completed (1 or 0), blew_up (1 if it stopped with exit 3),
 /// volume_change (|dV/V| at the end), max_volume_change, max_velocity_inside (at the end),
 /// max_velocity, max_stress, max_displacement, max_stretch (maxima over the run),
+/// displacement (the solid's largest displacement at the end: a loaded state, where
+/// max_displacement also holds the start-up transient),
 /// dt_over_stable (the largest dt / eq. (29) bound over the steps), remeshes (ZFM's count),
 /// wall_s. Gates on the same scene, back-end and overrides share one run. Of a run that
 /// blew up only completed, blew_up, dt_over_stable and wall_s are measured; the other

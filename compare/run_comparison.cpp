@@ -54,6 +54,7 @@ RunFacts read_run_facts(const std::string& path) {
   f.max_velocity = max_or_zero(r, "max_velocity");
   f.max_stress = max_or_zero(r, "solid_max_stress");
   f.max_displacement = max_or_zero(r, "solid_max_displacement");
+  f.displacement_final = last_or_zero(r, "solid_max_displacement");
   f.remeshes = last_or_zero(r, "solid_remeshes");
   f.max_stretch = max_or_zero(r, "solid_max_stretch");
   if (r.has_series("dt_stable")) {

@@ -31,6 +31,7 @@ struct RunFacts {
   double kinetic_energy_final = 0, elastic_energy_final = 0;
   /// maxima over the run: |u| in the domain, the solid's stress, displacement and principal stretch
   double max_velocity = 0, max_stress = 0, max_displacement = 0, max_stretch = 0;
+  double displacement_final = 0;  ///< the solid's largest displacement at the end of the run
   double remeshes = 0;  ///< a Lagrangian back-end's re-meshes over the run (solid_remeshes at the end)
   /// max over the steps of dt / dt_stable (eq. 29, without the cfl factor); 0 if no term applied
   double dt_over_stable = 0;

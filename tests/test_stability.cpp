@@ -4,10 +4,8 @@
 // Stiff walls: the elastic-wall cavity (data/scenes/cavity_elastic_wall.toml) at 33^2
 // with mu_s = 0.2 x 10 and x 100, stepped at the eq. (29) bound; the wall is loaded by
 // the fluid's shear, which does not depend on mu_s once the wall is stiff, so its
-// displacement scales like 1 / mu_s. SLS must show it; ZFM must stay stable, and its
-// ratio is printed: with the default velocity extension its boundary nodes creep, and
-// with "core" the ratio holds at 33^2 to t = 6 but not at 51^2 to t = 10 (the long test
-// below, and data/gates/stability.toml).
+// displacement scales like 1 / mu_s. Both back-ends must show it at 33^2; ZFM at 51^2
+// to t = 10 is the long test below (x 1000 is in data/gates/stability.toml).
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
@@ -83,13 +81,12 @@ TEST_CASE("Stiff walls: stable at the eq. (29) step and the displacement scales 
     CHECK(x10.status == "completed");
     CHECK(x100.status == "completed");
     CHECK(std::max(x10.dt_over_bound, x100.dt_over_bound) <= 1.0);
-    if (backend == "sls") CHECK(std::fabs(ratio - 10.0) <= 2.0);  // within 20 % of 10
+    CHECK(std::fabs(ratio - 10.0) <= 2.0);  // within 20 % of 10
   }
 }
 
-TEST_CASE("Stiff walls, ZFM at 51^2 to t = 10: the displacement scales like 1 / mu_s (does not hold yet)",
-          "[stability][long]") {
-  for (const std::string extension : {"interface", "core"}) {
+TEST_CASE("Stiff walls, ZFM at 51^2 to t = 10: the displacement scales like 1 / mu_s", "[stability][long]") {
+  for (const std::string extension : {"interface"}) {
     std::vector<std::string> extra{"solid.velocity_extension=" + extension};
     WallRun x10 = stiff_wall("zfm", 2.0, 51, 10, extra), x100 = stiff_wall("zfm", 20.0, 51, 10, extra);
     double ratio = x10.displacement / x100.displacement;

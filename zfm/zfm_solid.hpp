@@ -41,14 +41,16 @@
 /// the cell centres that lie in a triangle. Periodic sides are handled by images.
 ///
 /// solid.velocity_extension, measured (33^2 cavity wall stepped at 0.9 of eq. (29), t = 3;
-/// rigid rotation of a disk, one turn, max |sigma| / mu_s):
+/// rigid rotation of a disk, one turn, max |sigma| / mu_s). The linear extension takes
+/// its normal slope from the solid side only (level_set.hpp); before, the slope read the
+/// fluid beyond the kink, the default's wall crept (ratio 6.2) and "core" was needed:
 ///                      interface (default)        core
-///   wall mu_s = 2, 20  displacement 1.93e-2,      1.63e-2, 1.63e-3: ratio 9.97
-///                      3.13e-3 (ratio 6.2), creeping   (SLS: 1.48e-2, 1.48e-3)
-///   wall mu_s = 200    grows without bound        grows from t = 2 (x3.6 by t = 5)
-///                      (mesh_size 0.5: steady)    (mesh_size 0.5: steady, 1.56e-4)
-///   rotation 32/64/128 2.7e-2, 4.5e-3             1.1e-1, 2.6e-2, 6.0e-3
-/// A constant extension (as SLS extends its velocity) was tried: it lags the boundary
+///   wall mu_s = 2, 20  1.63e-2, 1.64e-3:          1.54e-2, 1.67e-3: ratio 9.26
+///                      ratio 9.96                 (SLS: 1.47e-2, 1.47e-3)
+///   wall mu_s = 200    grows from t = 2           blows up at t = 2.31 (a re-mesh
+///                      (1.6e-4 to 5.1e-4 by t = 5) finds crushed elements)
+///   rotation 32/64/128 2.7e-2, 4.5e-3, 1.4e-3     1.1e-1, 2.6e-2, 6.0e-3
+/// A constant extension (as SLS extended its velocity before) was tried: it lags the boundary
 /// nodes of a rotating disk by O(dx) (max |sigma| / mu_s = 11.6 at 64^2).
 ///
 /// Stiff walls (open): with elements about the fluid spacing (mesh_size 0.75 to 1.5) the
