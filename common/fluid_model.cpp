@@ -66,8 +66,12 @@ void FluidLayers::advance(const LevelSetTools::VelocityAt& velocity, double t, d
   for (size_t k = 0; k < phi_.size(); ++k) {
     phi_old_[k] = phi_[k];
     tools_.advect(phi_[k], velocity, t, dt);
-    if (settings_.reinit_every > 0 && steps_ % settings_.reinit_every == 0)
+    if (settings_.reinit_every > 0 && steps_ % settings_.reinit_every == 0 &&
+        (settings_.reinit_tolerance <= 0 ||
+         tools_.distance_defect(phi_[k], settings_.half_width) > settings_.reinit_tolerance)) {
       tools_.reinitialize(phi_[k], settings_.reinit_iterations, settings_.subcell_fix);
+      ++reinitializations_;
+    }
   }
 }
 
@@ -139,7 +143,8 @@ std::unique_ptr<FluidModel> make_fluid_model(const Scene& scene, const BoundaryC
   if (scene.fluids.size() == 1) return std::make_unique<SingleFluid>(scene.fluids[0]);
   return std::make_unique<FluidLayers>(scene.grid, bc, scene.fluids,
                                        InterfaceSettings{scene.interface_half_width, scene.reinit_every,
-                                                         scene.reinit_iterations, scene.subcell_fix});
+                                                         scene.reinit_iterations, scene.subcell_fix,
+                                                         scene.reinit_tolerance});
 }
 
 }  // namespace fsiv

@@ -76,6 +76,13 @@ struct InterfaceSettings {
   int reinit_every;    ///< steps between re-initializations (0: never)
   int reinit_iterations;
   bool subcell_fix;
+  /// A scheduled re-initialization runs only where phi has stopped being a distance:
+  /// | |grad phi| - 1 | above this somewhere within eps of the interface (0: always).
+  /// Each one nudges the zero contour and its curvature, which kept a drop at rest
+  /// stirred (max |u| 3.6e-4 throughout, 32^2); left alone it relaxes to the discrete
+  /// equilibrium (3.5e-4 to 1.0e-4 over t = 8), and a moving interface is re-initialized
+  /// as before. The bound is the re-initialization test's own (1 +/- 0.05 in the band).
+  double reinit_tolerance;
 };
 
 class FluidLayers final : public FluidModel {
@@ -95,6 +102,9 @@ class FluidLayers final : public FluidModel {
 
   const CellField& level_set(size_t region) const { return phi_[region]; }
   const LevelSetTools& tools() const { return tools_; }
+  /// Re-initializations run so far, over all level sets (scheduled ones skipped within
+  /// the tolerance do not count).
+  long reinitializations() const { return reinitializations_; }
 
  private:
   Grid grid_;
@@ -103,6 +113,7 @@ class FluidLayers final : public FluidModel {
   std::vector<CellField> phi_, phi_old_;  ///< one per fluid after the first
   InterfaceSettings settings_;
   long steps_ = 0;
+  long reinitializations_ = 0;
 };
 
 std::unique_ptr<FluidModel> make_fluid_model(const Scene& scene, const BoundaryConditions& bc);

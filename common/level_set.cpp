@@ -1,5 +1,6 @@
 #include "level_set.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -189,6 +190,16 @@ void LevelSetTools::extend(const CellField& phi, CellField& q, double band, int 
   }
   for (int it = 0; it < iterations; ++it) sweep(q, linear ? &qn : nullptr);
   ghosts(q);
+}
+
+double LevelSetTools::distance_defect(const CellField& phi, double width) const {
+  double worst = 0;
+  for_each_cell(grid_, [&](int i, int j) {
+    if (!(std::fabs(phi(i, j)) < width)) return;
+    double gx = (phi(i + 1, j) - phi(i - 1, j)) / (2 * grid_.dx), gy = (phi(i, j + 1) - phi(i, j - 1)) / (2 * grid_.dy);
+    worst = std::max(worst, std::fabs(std::hypot(gx, gy) - 1));
+  });
+  return worst;
 }
 
 double LevelSetTools::enclosed_volume(const CellField& phi, double eps) const {

@@ -55,6 +55,10 @@ class LevelSetTools {
   void extend(const CellField& phi, CellField& q, double band, int iterations, bool linear = false,
               const GhostFill& fill = {}) const;
   double enclosed_volume(const CellField& phi, double eps) const;
+  /// The largest | |grad phi| - 1 | (central differences) over the cells with |phi| < width:
+  /// how far phi is from a signed distance where the interface forces read it. phi's
+  /// ghosts must be filled.
+  double distance_defect(const CellField& phi, double width) const;
 
  private:
   void transport_rate(const CellField& phi, const CellField& uc, const CellField& vc, CellField& rate) const;

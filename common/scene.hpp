@@ -77,6 +77,8 @@ struct Scene {
   int reinit_every = 2;               ///< steps between re-initializations (0: never)
   int reinit_iterations = 4;          ///< pseudo-time steps of dtau = dx/2 each time
   bool subcell_fix = false;           ///< Russo-Smereka fix in the re-initialization
+  /// a scheduled re-initialization is skipped while | |grad phi| - 1 | <= this within eps
+  double reinit_tolerance = 0.05;
 
   /// A prescribed velocity (expressions of x, y, t): the flow is not solved, the
   /// interfaces are only transported (interface tests).

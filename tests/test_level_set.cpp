@@ -98,3 +98,37 @@ TEST_CASE("Re-initialization: |grad phi| = 1 in the band, the zero contour stays
     }
   }
 }
+
+TEST_CASE("Re-initialization tolerance: a drop at rest is left alone, a stretched interface is not", "[level_set]") {
+  // distance_defect measures how far phi is from a distance where the interface forces
+  // read it; a scheduled re-initialization runs only above interface.reinit_tolerance.
+  Grid g(64, 64, 0, 1, 0, 1, Coordinates::planar);
+  BoundaryConditions bc(g, {});
+  LevelSetTools tools(g, bc);
+  CellField circle(g), squashed(g);
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) {
+      double r = std::hypot(g.x_cell(i) - 0.5, g.y_cell(j) - 0.5) - 0.3;
+      circle(i, j) = r;
+      squashed(i, j) = 0.5 * r;
+    }
+  bc.fill_ghosts(circle);
+  bc.fill_ghosts(squashed);
+  const double width = 1.5 * g.dx;
+  std::printf("distance defect within 1.5 dx: circle %.2e, half-slope circle %.3f\n", tools.distance_defect(circle, width),
+              tools.distance_defect(squashed, width));
+  CHECK(tools.distance_defect(circle, width) < 0.01);
+  CHECK(tools.distance_defect(squashed, width) == Approx(0.5).margin(0.01));
+
+  auto count = [](const std::string& scene, const std::vector<std::string>& sets) {
+    Simulation sim(test::scene(scene, sets), nullptr);
+    for (int k = 0; k < 200; ++k) sim.step(sim.next_dt());
+    return layers(sim).reinitializations();
+  };
+  long at_rest = count("static_drop", {"grid.nx=32", "grid.ny=32"});
+  long stretched = count("vortex", {"grid.nx=64", "grid.ny=64"});
+  std::printf("re-initializations in 200 steps (100 scheduled): drop at rest %ld, disk in the vortex %ld\n", at_rest,
+              stretched);
+  CHECK(at_rest == 0);
+  CHECK(stretched >= 25);  // measured 50: after each one phi is a distance again, and the next is skipped
+}

@@ -102,14 +102,15 @@ TEST_CASE("Balanced force: with the interface left alone, spurious currents deca
   CHECK(w[3] < w[2]);
 }
 
-TEST_CASE("Balanced force with re-initialization every 2 steps: currents decay (does not hold yet)",
-          "[surface_tension][long]") {
-  // Issue 3 asks for bounded and decaying currents with the default settings.
-  // Bounded holds; decaying does not: each re-initialization nudges the interface and
-  // its curvature, and the currents stay at about 3.2e-4 from t = 1 to t = 8.
-  // Labelled long so that CI stays green while it is open (ctest -L long).
+TEST_CASE("Balanced force with the default re-initialization: currents decay", "[surface_tension]") {
+  // Issue 3 asks for bounded and decaying currents with the default settings: a
+  // re-initialization scheduled every 2 steps, skipped while phi is still a distance to
+  // within interface.reinit_tolerance (0.05). Re-initializing on every scheduled step
+  // (reinit_tolerance = 0) nudges the interface each time, and the currents stay at
+  // 3.6e-4 from t = 1 to t = 8.
   std::vector<double> w = viscous_drop_history("2");
   CHECK(w[3] < 0.5 * w[0]);
+  CHECK(w[3] < w[2]);
 }
 
 TEST_CASE("Oscillating drop, n = 2, density ratio 1000: Lamb's frequency within 3 %", "[surface_tension][long]") {
