@@ -76,12 +76,13 @@ struct InterfaceSettings {
   int reinit_every;    ///< steps between re-initializations (0: never)
   int reinit_iterations;
   bool subcell_fix;
-  /// A scheduled re-initialization runs only where phi has stopped being a distance:
-  /// | |grad phi| - 1 | above this somewhere within eps of the interface (0: always).
-  /// Each one nudges the zero contour and its curvature, which kept a drop at rest
-  /// stirred (max |u| 3.6e-4 throughout, 32^2); left alone it relaxes to the discrete
-  /// equilibrium (3.5e-4 to 1.0e-4 over t = 8), and a moving interface is re-initialized
-  /// as before. The bound is the re-initialization test's own (1 +/- 0.05 in the band).
+  /// With a tolerance > 0, a scheduled re-initialization runs only where phi has stopped
+  /// being a distance: | |grad phi| - 1 | above it somewhere within eps of the interface.
+  /// Each re-initialization nudges the zero contour and its curvature, which keeps a
+  /// drop at rest stirred (max |u| 3.6e-4 throughout, 32^2); with 0.05 it relaxes to the
+  /// discrete equilibrium (3.5e-4 to 1.0e-4 over t = 8). It is off by default (0: always)
+  /// because the same damping holds down a heavy drop in a light gas: at density ratio
+  /// 1e4, skipping let its currents grow from 1e-4 to 1.1e-2 by t = 10 (6.6e-4 always).
   double reinit_tolerance;
 };
 

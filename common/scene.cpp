@@ -368,7 +368,7 @@ Scene read(const toml::table& root, const std::string& file) {
   sc.reinit_iterations = static_cast<int>(interface.integer("reinit_iterations", 4));
   if (sc.reinit_iterations < 1) interface.fail("reinit_iterations", "must be >= 1");
   sc.subcell_fix = interface.boolean("subcell_fix", false);
-  sc.reinit_tolerance = interface.number("reinit_tolerance", 0.05);
+  sc.reinit_tolerance = interface.number("reinit_tolerance", 0.0);
   if (!(sc.reinit_tolerance >= 0)) interface.fail("reinit_tolerance", "must be >= 0 (0: on every scheduled step)");
   interface.finish();
 

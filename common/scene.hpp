@@ -78,7 +78,7 @@ struct Scene {
   int reinit_iterations = 4;          ///< pseudo-time steps of dtau = dx/2 each time
   bool subcell_fix = false;           ///< Russo-Smereka fix in the re-initialization
   /// a scheduled re-initialization is skipped while | |grad phi| - 1 | <= this within eps
-  double reinit_tolerance = 0.05;
+  double reinit_tolerance = 0.0;
 
   /// A prescribed velocity (expressions of x, y, t): the flow is not solved, the
   /// interfaces are only transported (interface tests).

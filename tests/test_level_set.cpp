@@ -125,8 +125,8 @@ TEST_CASE("Re-initialization tolerance: a drop at rest is left alone, a stretche
     for (int k = 0; k < 200; ++k) sim.step(sim.next_dt());
     return layers(sim).reinitializations();
   };
-  long at_rest = count("static_drop", {"grid.nx=32", "grid.ny=32"});
-  long stretched = count("vortex", {"grid.nx=64", "grid.ny=64"});
+  long at_rest = count("static_drop", {"grid.nx=32", "grid.ny=32", "interface.reinit_tolerance=0.05"});
+  long stretched = count("vortex", {"grid.nx=64", "grid.ny=64", "interface.reinit_tolerance=0.05"});
   std::printf("re-initializations in 200 steps (100 scheduled): drop at rest %ld, disk in the vortex %ld\n", at_rest,
               stretched);
   CHECK(at_rest == 0);
