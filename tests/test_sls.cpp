@@ -89,42 +89,19 @@ end = 1.0
   }
 }
 
-namespace {
-
-/// Max |sigma| / mu_s over one turn of the rigid rotation at each grid, and the area drift
-/// at the end of the turn.
-std::vector<std::array<double, 2>> rotation_stress(const std::vector<int>& grids) {
-  std::vector<std::array<double, 2>> out;
-  for (int n : grids) {
-    Scene sc = test::scene("disk_rigid_rotation", {"grid.nx=" + std::to_string(n), "grid.ny=" + std::to_string(n)});
-    Simulation sim(sc, make_solid(sc));
-    double worst = 0;
-    while (sim.time() < sc.t_end - 1e-12) {
-      sim.step(sim.next_dt());
-      worst = std::max(worst, sim.solid().diagnostics(false).max_stress);
-    }
-    double drift = sim.solid().diagnostics(false).volume_change;
-    std::printf("SLS rigid rotation %d^2: max |sigma| / mu_s = %.3e, area drift %.3e\n", n, worst, drift);
-    out.push_back({worst, drift});
-  }
-  return out;
-}
-
-}  // namespace
-
 TEST_CASE("SLS rigid rotation: the stress falls at second order from 32 to 64 cells", "[sls]") {
-  auto r = rotation_stress({32, 64});
-  double p = test::order(r[0][0], r[1][0]);
+  auto coarse = test::rigid_rotation("sls", 32), fine = test::rigid_rotation("sls", 64);
+  double p = test::order(coarse.max_stress, fine.max_stress);
   std::printf("  order of max |sigma| %.3f\n", p);
   CHECK(p >= 1.5);
   CHECK(p <= 3.0);
 }
 
 TEST_CASE("SLS rigid rotation: no stress, no area drift at 128 cells", "[sls][long]") {
-  auto r = rotation_stress({64, 128});
-  CHECK(r[1][0] <= 1e-2);
-  CHECK(r[1][0] < r[0][0]);
-  CHECK(std::fabs(r[1][1]) <= 1e-3);
+  auto coarse = test::rigid_rotation("sls", 64), fine = test::rigid_rotation("sls", 128);
+  CHECK(fine.max_stress <= 1e-2);
+  CHECK(fine.max_stress < coarse.max_stress);
+  CHECK(std::fabs(fine.final_drift) <= 1e-3);
 }
 
 TEST_CASE("SLS elastic wall in the cavity: the paper's steady state (does not hold yet)", "[sls][long]") {

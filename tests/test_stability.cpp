@@ -86,17 +86,13 @@ TEST_CASE("Stiff walls: stable at the eq. (29) step and the displacement scales 
 }
 
 TEST_CASE("Stiff walls, ZFM at 51^2 to t = 10: the displacement scales like 1 / mu_s", "[stability][long]") {
-  for (const std::string extension : {"interface"}) {
-    std::vector<std::string> extra{"solid.velocity_extension=" + extension};
-    WallRun x10 = stiff_wall("zfm", 2.0, 51, 10, extra), x100 = stiff_wall("zfm", 20.0, 51, 10, extra);
-    double ratio = x10.displacement / x100.displacement;
-    std::printf("stiff wall zfm (%s), 51^2, t = 10: max displacement %.4e, %.4e, ratio %.3f\n", extension.c_str(),
-                x10.displacement, x100.displacement, ratio);
-    INFO(extension);
-    CHECK(x10.status == "completed");
-    CHECK(x100.status == "completed");
-    CHECK(std::fabs(ratio - 10.0) <= 2.0);
-  }
+  WallRun x10 = stiff_wall("zfm", 2.0, 51, 10), x100 = stiff_wall("zfm", 20.0, 51, 10);
+  double ratio = x10.displacement / x100.displacement;
+  std::printf("stiff wall zfm, 51^2, t = 10: max displacement %.4e, %.4e, ratio %.3f\n", x10.displacement,
+              x100.displacement, ratio);
+  CHECK(x10.status == "completed");
+  CHECK(x100.status == "completed");
+  CHECK(std::fabs(ratio - 10.0) <= 2.0);
 }
 
 TEST_CASE("A time step beyond the eq. (29) bound stops with exit 3 and says so, for either back-end", "[stability]") {
@@ -198,23 +194,6 @@ TEST_CASE("Thin solids: the Couette sandwich with a layer 2, 4 and 8 cells thick
   }
 }
 
-namespace {
-
-/// Runs a prescribed rigid motion to t_end: the largest max |sigma| / mu_s and the largest
-/// |relative volume change| seen on the way.
-std::pair<double, double> rigid_motion(Simulation& sim, double t_end) {
-  double stress = 0, drift = 0;
-  while (sim.time() < t_end - 1e-12) {
-    sim.step(sim.next_dt());
-    SolidDiagnostics d = sim.solid().diagnostics(false);
-    stress = std::max(stress, d.max_stress);
-    drift = std::max(drift, std::fabs(d.volume_change));
-  }
-  return {stress, drift};
-}
-
-}  // namespace
-
 TEST_CASE("Axisymmetric rigid translation along the axis: no stress and no volume drift, for either back-end",
           "[stability]") {
   // A sphere of radius 0.2 centred on the axis at z = 0.6, carried down at 0.1 for 2 time
@@ -225,7 +204,8 @@ TEST_CASE("Axisymmetric rigid translation along the axis: no stress and no volum
                             "prescribed.u=\"0\"", "prescribed.v=\"-0.1\"", "grid.nx=32", "grid.ny=32", "time.end=2",
                             "solid.backend=" + backend});
     Simulation sim(sc, make_solid(sc));
-    auto [stress, drift] = rigid_motion(sim, sc.t_end);
+    test::RigidMotion m = test::rigid_motion(sim);
+    const double stress = m.max_stress, drift = m.max_drift;
     SolidDiagnostics d = sim.solid().diagnostics(false);
     std::printf("axisymmetric translation %s, 32^2: max |sigma| / mu_s = %.3e, volume drift %.3e, displacement %.4f\n",
                 backend.c_str(), stress, drift, d.max_displacement);
@@ -246,7 +226,8 @@ TEST_CASE("Planar rigid translation across a periodic box: no stress and no area
                             "boundary.top.type=periodic", "prescribed.u=\"1\"", "prescribed.v=\"1\"", "grid.nx=64",
                             "grid.ny=64", "time.end=1", "solid.backend=" + backend});
     Simulation sim(sc, make_solid(sc));
-    auto [stress, drift] = rigid_motion(sim, sc.t_end);
+    test::RigidMotion m = test::rigid_motion(sim);
+    const double stress = m.max_stress, drift = m.max_drift;
     std::printf("planar translation %s, 64^2: max |sigma| / mu_s = %.3e, area drift %.3e\n", backend.c_str(), stress,
                 drift);
     INFO(backend);

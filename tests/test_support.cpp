@@ -1,6 +1,8 @@
 #include "test_support.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <sstream>
 
@@ -19,6 +21,28 @@ Scene scene(const std::string& name, const std::vector<std::string>& overrides) 
 
 void run_to_end(Simulation& sim) {
   while (sim.time() < sim.scene().t_end - 1e-12) sim.step(sim.next_dt());
+}
+
+RigidMotion rigid_motion(Simulation& sim) {
+  RigidMotion m;
+  while (sim.time() < sim.scene().t_end - 1e-12) {
+    sim.step(sim.next_dt());
+    SolidDiagnostics d = sim.solid().diagnostics(false);
+    m.max_stress = std::max(m.max_stress, d.max_stress);
+    m.max_drift = std::max(m.max_drift, std::fabs(d.volume_change));
+    m.final_drift = d.volume_change;
+  }
+  return m;
+}
+
+RigidMotion rigid_rotation(const std::string& backend, int n) {
+  Scene sc = scene("disk_rigid_rotation",
+                   {"grid.nx=" + std::to_string(n), "grid.ny=" + std::to_string(n), "solid.backend=" + backend});
+  Simulation sim(sc, make_solid(sc));
+  RigidMotion m = rigid_motion(sim);
+  std::printf("%s rigid rotation %d^2: max |sigma| / mu_s = %.3e, area drift %.3e\n", backend.c_str(), n, m.max_stress,
+              m.final_drift);
+  return m;
 }
 
 VelocityError velocity_error(const Simulation& sim, const VelocityFunction& u, const VelocityFunction& v) {

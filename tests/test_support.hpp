@@ -37,6 +37,17 @@ double order(double e_coarse, double e_fine, double refinement = 2.0);
 std::array<double, 2> couette_errors(int cells, const std::string& backend, double solid_thickness = 0.5,
                                      const std::vector<std::string>& extra = {});
 
+/// A prescribed rigid motion stepped to its scene's end: the largest max |sigma| / mu_s
+/// and |relative volume change| on the way, and the volume change at the end.
+struct RigidMotion {
+  double max_stress = 0, max_drift = 0, final_drift = 0;
+};
+RigidMotion rigid_motion(Simulation& sim);
+
+/// One turn of data/scenes/disk_rigid_rotation.toml at n x n cells with a solid back-end,
+/// its figures printed.
+RigidMotion rigid_rotation(const std::string& backend, int n);
+
 /// A fresh empty folder under the test binary's folder.
 std::string scratch_dir(const std::string& name);
 

@@ -163,22 +163,14 @@ TEST_CASE("ZFM Couette sandwich: order >= 0.9 from 64 to 128 cells", "[zfm][long
 
 namespace {
 
-/// Max |sigma| / mu_s over one turn of the rigid rotation at each grid, with the area drift.
+/// Max |sigma| / mu_s over one turn of the rigid rotation at each grid; the area drift
+/// at the end of each is checked.
 std::vector<double> rotation_stress(const std::vector<int>& grids) {
   std::vector<double> worst;
   for (int n : grids) {
-    Scene sc = test::scene("disk_rigid_rotation",
-                           {"grid.nx=" + std::to_string(n), "grid.ny=" + std::to_string(n), "solid.backend=zfm"});
-    Simulation sim(sc, make_solid(sc));
-    double w = 0;
-    while (sim.time() < sc.t_end - 1e-12) {
-      sim.step(sim.next_dt());
-      w = std::max(w, sim.solid().diagnostics(false).max_stress);
-    }
-    double drift = sim.solid().diagnostics(false).volume_change;
-    std::printf("ZFM rigid rotation %d^2: max |sigma| / mu_s = %.3e, area drift %.3e\n", n, w, drift);
-    worst.push_back(w);
-    CHECK(std::fabs(drift) <= 1e-3);
+    test::RigidMotion m = test::rigid_rotation("zfm", n);
+    worst.push_back(m.max_stress);
+    CHECK(std::fabs(m.final_drift) <= 1e-3);
   }
   return worst;
 }
