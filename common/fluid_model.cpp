@@ -81,7 +81,7 @@ void FluidLayers::add_surface_tension(const CellField& rho, VelocityField& accel
   for (size_t k = 0; k < phi_.size(); ++k) {
     double sigma = fluids_[k + 1].surface_tension;
     if (sigma == 0.0) continue;
-    tools_.curvature(phi_[k], kappa);
+    tools_.curvature(phi_[k], kappa, settings_.curvature_at_interface);
     for (int j = -CellField::ghost; j < grid_.ny + CellField::ghost; ++j)
       for (int i = -CellField::ghost; i < grid_.nx + CellField::ghost; ++i) h(i, j) = smoothed_heaviside(phi_[k](i, j), eps);
     for (int j = 0; j < accel.u.nj(); ++j)
@@ -144,7 +144,7 @@ std::unique_ptr<FluidModel> make_fluid_model(const Scene& scene, const BoundaryC
   return std::make_unique<FluidLayers>(scene.grid, bc, scene.fluids,
                                        InterfaceSettings{scene.interface_half_width, scene.reinit_every,
                                                          scene.reinit_iterations, scene.subcell_fix,
-                                                         scene.reinit_tolerance});
+                                                         scene.reinit_tolerance, scene.curvature == "zero_contour"});
 }
 
 }  // namespace fsiv

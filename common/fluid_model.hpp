@@ -13,7 +13,12 @@
 /// al. 2006): on an x-face,
 ///   F = -(sigma / rho_f) kappa_f (H(phi_i) - H(phi_{i-1})) / dx,
 /// the same difference as the pressure gradient, so that a constant curvature is
-/// balanced exactly by a pressure jump; kappa_f averages the two cells' curvature.
+/// balanced exactly by a pressure jump; kappa_f averages the two cells' curvature,
+/// each carried to the zero contour along its normal (scene key interface.curvature,
+/// LevelSetTools::curvature). Read at the cells' own level sets instead, a drop's
+/// curvature varies across the band by O(eps / R^2) and the force is not a gradient:
+/// a viscous drop at rest (32^2) kept currents of 3.6e-4; carried, they fall to 3.8e-5
+/// (8.1e-7 at 64^2) with re-initialization every two steps, and decay further without it.
 /// With phi < 0 inside, kappa = 1/R for a disk and p_in - p_out = sigma / R.
 #include <limits>
 #include <memory>
@@ -78,12 +83,14 @@ struct InterfaceSettings {
   bool subcell_fix;
   /// With a tolerance > 0, a scheduled re-initialization runs only where phi has stopped
   /// being a distance: | |grad phi| - 1 | above it somewhere within eps of the interface.
-  /// Each re-initialization nudges the zero contour and its curvature, which keeps a
-  /// drop at rest stirred (max |u| 3.6e-4 throughout, 32^2); with 0.05 it relaxes to the
-  /// discrete equilibrium (3.5e-4 to 1.0e-4 over t = 8). It is off by default (0: always)
-  /// because the same damping holds down a heavy drop in a light gas: at density ratio
-  /// 1e4, skipping let its currents grow from 1e-4 to 1.1e-2 by t = 10 (6.6e-4 always).
+  /// Each re-initialization puts back the small imbalance of a re-distanced circle, which
+  /// holds a viscous drop at rest at a plateau (max |u| 3.8e-5, 32^2); with 0.05 it
+  /// relaxes on to its discrete equilibrium (1.7e-6 at t = 8). It is off by default (0:
+  /// always) because the same re-initialization damps a heavy drop in a light gas: at
+  /// density ratio 1e4, skipping gave 2.4e-4 at t = 10 against 4.4e-6.
   double reinit_tolerance;
+  /// The CSF force's curvature carried to the zero contour (LevelSetTools::curvature).
+  bool curvature_at_interface;
 };
 
 class FluidLayers final : public FluidModel {

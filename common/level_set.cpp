@@ -24,6 +24,11 @@ void weno_gradients(const CellField& phi, const Grid& g, int i, int j, double& x
 
 double sign(double x) { return x > 0 ? 1.0 : (x < 0 ? -1.0 : 0.0); }
 
+/// A principal curvature k read at distance d from the zero contour, carried back to it:
+/// the level sets of a distance have k(d) = k0 / (1 + k0 d), so k0 = k / (1 - k d). The
+/// denominator is held in [1/2, 2], which covers |d| up to the radius of curvature.
+double to_zero_contour(double k, double d) { return k / std::min(2.0, std::max(0.5, 1.0 - k * d)); }
+
 }  // namespace
 
 void cell_velocity(const Grid& grid, const VelocityField& vel, CellField& uc, CellField& vc) {
@@ -111,7 +116,7 @@ void LevelSetTools::reinitialize(CellField& phi, int iterations, bool subcell_fi
   }
 }
 
-void LevelSetTools::curvature(const CellField& phi, CellField& kappa) const {
+void LevelSetTools::curvature(const CellField& phi, CellField& kappa, bool at_interface) const {
   const double dx = grid_.dx, dy = grid_.dy, cap = 1.0 / grid_.min_spacing();
   for_each_cell(grid_, [&](int i, int j) {
     double px = (phi(i + 1, j) - phi(i - 1, j)) / (2 * dx);
@@ -123,8 +128,14 @@ void LevelSetTools::curvature(const CellField& phi, CellField& kappa) const {
     double k = 0.0;
     if (g2 > 1e-24) {
       double g = std::sqrt(g2);
-      k = (pxx * py * py - 2 * px * py * pxy + pyy * px * px) / (g2 * g);
-      if (grid_.axisymmetric()) k += px / (g * grid_.x_cell(i));
+      double k_plane = (pxx * py * py - 2 * px * py * pxy + pyy * px * px) / (g2 * g);
+      double k_hoop = grid_.axisymmetric() ? px / (g * grid_.x_cell(i)) : 0.0;
+      if (at_interface) {
+        double d = phi(i, j) / g;
+        k_plane = to_zero_contour(k_plane, d);
+        k_hoop = to_zero_contour(k_hoop, d);
+      }
+      k = k_plane + k_hoop;
     }
     kappa(i, j) = std::max(-cap, std::min(cap, k));
   });

@@ -11,7 +11,13 @@
 ///   derivatives, dtau = dx / 2; cells next to the interface use the subcell fix of
 ///   Russo & Smereka (2000), which keeps the zero contour in place;
 /// - normal n = grad phi / |grad phi| and curvature kappa = div n (eq. 15), central
-///   differences; axisymmetric, kappa gains the azimuthal term n_r / r;
+///   differences; axisymmetric, kappa gains the azimuthal term n_r / r. Optionally each
+///   principal curvature is carried to the zero contour, k0 = k / (1 - k d) with
+///   d = phi / |grad phi|: the level sets of a distance to a circle have k = 1 / (R + d),
+///   so the cells across the band, read at their own level set, see curvatures that
+///   differ by O(eps / R^2); carried back they all see 1 / R, and the balanced-force
+///   CSF force of a circle is then an exact discrete gradient up to the O(dx^2) error
+///   of the differences;
 /// - extension of a field from {phi < 0} into a band {0 <= phi < band} along n, by the
 ///   PDE dq/dtau + n . grad q = 0 solved upwind (Aslam 2004);
 /// - the enclosed volume of {phi < 0}: sum (1 - H_eps(phi)) V_cell (planar: an area;
@@ -47,7 +53,9 @@ class LevelSetTools {
   /// `iterations` pseudo-time steps of the re-initialization equation; with
   /// `subcell_fix` the cells beside the interface relax to their distance from it.
   void reinitialize(CellField& phi, int iterations, bool subcell_fix) const;
-  void curvature(const CellField& phi, CellField& kappa) const;
+  /// kappa of eq. (15) at each cell; with `at_interface`, that of the zero contour at
+  /// the foot of the cell's normal (capped at 1/dx either way).
+  void curvature(const CellField& phi, CellField& kappa, bool at_interface = false) const;
   /// Extends q from {phi < 0} into {0 <= phi < band}: constant along the normal, or,
   /// with `linear`, with its normal derivative extended first (Aslam 2004), which
   /// reproduces a linear field exactly.

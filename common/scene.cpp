@@ -370,6 +370,7 @@ Scene read(const toml::table& root, const std::string& file) {
   sc.subcell_fix = interface.boolean("subcell_fix", false);
   sc.reinit_tolerance = interface.number("reinit_tolerance", 0.0);
   if (!(sc.reinit_tolerance >= 0)) interface.fail("reinit_tolerance", "must be >= 0 (0: on every scheduled step)");
+  sc.curvature = interface.choice("curvature", {"zero_contour", "cell"}, "zero_contour");
   interface.finish();
 
   Section prescribed = top.table("prescribed", false);

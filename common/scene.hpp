@@ -79,6 +79,9 @@ struct Scene {
   bool subcell_fix = false;           ///< Russo-Smereka fix in the re-initialization
   /// a scheduled re-initialization is skipped while | |grad phi| - 1 | <= this within eps
   double reinit_tolerance = 0.0;
+  /// where the CSF force's curvature is read: "zero_contour" (each cell's curvature
+  /// carried along the normal to the interface) or "cell" (eq. 15 at the cell itself)
+  std::string curvature = "zero_contour";
 
   /// A prescribed velocity (expressions of x, y, t): the flow is not solved, the
   /// interfaces are only transported (interface tests).

@@ -60,11 +60,14 @@ TEST_CASE("Static drop: Laplace jump within 2 % at R/dx = 16, planar and axisymm
 TEST_CASE("Static drop at La = 12000: spurious currents fall under refinement and stay bounded", "[surface_tension]") {
   const double D = 0.8, sigma = 1.0, rho = 1.0, scale = std::sqrt(rho * D / sigma);
   DropResult coarse = static_drop(20, false), fine = static_drop(40, false);
-  std::printf("spurious velocity max|u| sqrt(rho D / sigma) at t = 0.5: 20^2 %.3e, 40^2 %.3e (Gerris: ~3e-6 at 64^2)\n",
-              coarse.max_u_end * scale, fine.max_u_end * scale);
+  std::printf("spurious velocity max|u| sqrt(rho D / sigma) at t = 0.5: 20^2 %.3e, 40^2 %.3e (Gerris: ~3e-6 at 64^2); "
+              "40^2 largest over t in (0, 0.25] %.3e, (0.25, 0.5] %.3e\n",
+              coarse.max_u_end * scale, fine.max_u_end * scale, fine.max_u_first_half * scale,
+              fine.max_u_second_half * scale);
   CHECK(fine.max_u_end < coarse.max_u_end);
-  // Bounded: well below the capillary velocity scale.
+  // Bounded: well below the capillary velocity scale; and falling in time.
   CHECK(fine.max_u_run * scale < 1e-2);
+  CHECK(fine.max_u_second_half < fine.max_u_first_half);
 }
 
 namespace {
@@ -96,7 +99,7 @@ std::vector<double> viscous_drop_history(const std::string& reinit_every, const 
 TEST_CASE("Balanced force: with the interface left alone, spurious currents decay", "[surface_tension]") {
   // The pressure balances the CSF force of the discrete interface: without
   // re-initialization the drop relaxes towards its discrete equilibrium and the
-  // currents die away on the viscous time (measured 3.1e-4 to 9.3e-5 over t = 8).
+  // currents die away on the viscous time (measured 2.6e-4 to 1.7e-6 over t = 8).
   std::vector<double> w = viscous_drop_history("0");
   CHECK(w[3] < 0.5 * w[0]);
   CHECK(w[1] < w[0]);
@@ -104,14 +107,38 @@ TEST_CASE("Balanced force: with the interface left alone, spurious currents deca
   CHECK(w[3] < w[2]);
 }
 
-TEST_CASE("Balanced force with re-initialization every 2 steps: currents decay (does not hold yet)",
-          "[surface_tension][long]") {
-  // Issue 3 asks for bounded and decaying currents with the default settings.
-  // Bounded holds; decaying does not: each re-initialization nudges the interface and
-  // its curvature, and the currents stay at about 3.6e-4 from t = 1 to t = 8.
-  // Labelled long so that CI stays green while it is open (ctest -L long).
+TEST_CASE("Balanced force with the defaults: currents fall from the start and do not grow", "[surface_tension]") {
+  // With re-initialization every 2 steps phi is held at a discrete distance, whose CSF
+  // force is balanced only up to the O(dx^2) error of the curvature: the currents fall
+  // from their start-up value to a plateau (measured 2.6e-4, then 3.8e-5 from t = 1 to 8;
+  // 8.1e-7 at 64^2). With the curvature read at each cell's own level set instead, the
+  // imbalance is O(eps) and the currents stayed at 3.6e-4 throughout.
   std::vector<double> w = viscous_drop_history("2");
-  CHECK(w[3] < 0.5 * w[0]);
+  CHECK(w[3] < 0.2 * w[0]);
+  CHECK(w[3] < 1.01 * w[1]);
+  std::vector<double> cell = viscous_drop_history("2", {"interface.curvature=\"cell\""});
+  CHECK(w[3] < 0.2 * cell[3]);
+}
+
+TEST_CASE("Balanced force with the defaults: the plateau falls at least as dx^2", "[surface_tension]") {
+  // The largest |u| over t in (1, 2], when the plateau has been reached (t = 0.5 at
+  // 64^2): measured 3.76e-5 at 32^2 and 8.1e-7 at 64^2.
+  auto plateau = [](int n) {
+    Simulation sim(test::scene("static_drop", {"fluids.0.viscosity=0.1", "fluids.1.viscosity=0.1", "time.end=2",
+                                               "grid.nx=" + std::to_string(n), "grid.ny=" + std::to_string(n),
+                                               "interface.half_width=" + test::num(1.5 / n)}),
+                   nullptr);
+    double m = 0;
+    while (sim.time() < sim.scene().t_end - 1e-12) {
+      double u = sim.step(sim.next_dt()).max_velocity;
+      if (sim.time() > 1.0) m = std::max(m, u);
+    }
+    return m;
+  };
+  double coarse = plateau(32), fine = plateau(64);
+  std::printf("viscous drop at rest, defaults: max|u| over t in (1, 2] at 32^2 %.3e, 64^2 %.3e (order %.2f)\n", coarse,
+              fine, std::log2(coarse / fine));
+  CHECK(fine < 0.25 * coarse);
 }
 
 TEST_CASE("Balanced force with interface.reinit_tolerance = 0.05: currents decay", "[surface_tension]") {
