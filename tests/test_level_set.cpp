@@ -1,5 +1,6 @@
 // The level-set toolkit on its own: transport of Zalesak's disk and of a disk in the
-// single-vortex flow (prescribed velocity, no flow solve), and re-initialization.
+// single-vortex flow (prescribed velocity, no flow solve), re-initialization, and the
+// curvature of a disk and a sphere.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
@@ -131,4 +132,44 @@ TEST_CASE("Re-initialization tolerance: a drop at rest is left alone, a stretche
               stretched);
   CHECK(at_rest == 0);
   CHECK(stretched >= 25);  // measured 50: after each one phi is a distance again, and the next is skipped
+}
+
+TEST_CASE("Curvature of a disk and a sphere: carried to the zero contour it is 1/R across the band, second order",
+          "[level_set]") {
+  // phi is the exact signed distance of the static drop (R = 0.4). Read at its own level
+  // set, a cell at distance d sees 1 / (R + d) per principal curvature, an O(eps / R)
+  // spread; carried to the zero contour, every cell of the band sees 1 / R up to the
+  // differences' O(dx^2).
+  const double R = 0.4;
+  for (bool axi : {false, true}) {
+    double error[2][2];  // [carried][grid]
+    for (int level = 0; level < 2; ++level) {
+      int n = 40 << level;
+      std::vector<std::string> sets{"grid.nx=" + std::to_string(n), "grid.ny=" + std::to_string(n)};
+      if (axi)
+        sets.insert(sets.end(), {"domain.coordinates=axisymmetric", "boundary.left.type=axis",
+                                 "fluids.1.region.center=[0.0, 0.5]"});
+      Simulation sim(test::scene("static_drop", sets), nullptr);
+      const Grid& g = sim.grid();
+      const CellField& phi = layers(sim).level_set(0);
+      const double exact = (axi ? 2.0 : 1.0) / R;
+      for (int carried = 0; carried < 2; ++carried) {
+        CellField kappa(g);
+        layers(sim).tools().curvature(phi, kappa, carried == 1);
+        double worst = 0;
+        for (int j = 0; j < g.ny; ++j)
+          for (int i = 0; i < g.nx; ++i)
+            if (std::fabs(phi(i, j)) < 1.5 * g.dx) worst = std::max(worst, std::fabs(kappa(i, j) / exact - 1));
+        error[carried][level] = worst;
+      }
+    }
+    std::printf("%s curvature in |phi| < 1.5 dx, max |kappa R - 1|, 40^2 and 80^2: at the cell %.2e %.2e (order %.2f), "
+                "carried %.2e %.2e (order %.2f)\n",
+                axi ? "sphere" : "disk", error[0][0], error[0][1], std::log2(error[0][0] / error[0][1]), error[1][0],
+                error[1][1], std::log2(error[1][0] / error[1][1]));
+    CHECK(error[1][0] < 0.2 * error[0][0]);
+    CHECK(std::log2(error[0][0] / error[0][1]) == Approx(1.0).margin(0.3));
+    CHECK(std::log2(error[1][0] / error[1][1]) > 1.7);
+    CHECK(std::log2(error[1][0] / error[1][1]) < 2.6);
+  }
 }
