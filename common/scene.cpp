@@ -405,14 +405,14 @@ Scene read(const toml::table& root, const std::string& file) {
   Section solid = top.table("solid", false);
   sc.solid_backend = solid.choice("backend", solid_backend_names(), "none");
   sc.solid_coupling = solid.choice("coupling", {"conservative", "split"}, "conservative");
-  sc.zfm.mesh_size = solid.number("mesh_size", 1.0);
+  sc.zfm.mesh_size = solid.number("mesh_size", 0.5);
   if (!(sc.zfm.mesh_size >= 0.25 && sc.zfm.mesh_size <= 8)) solid.fail("mesh_size", "must be in [0.25, 8] fluid spacings");
   sc.zfm.min_angle = solid.number("mesh_min_angle", 20.0);
   if (!(sc.zfm.min_angle > 0 && sc.zfm.min_angle <= 30))
     solid.fail("mesh_min_angle", "must be in (0, 30] degrees (the mesher's guaranteed range)");
   sc.zfm.volume_correction = solid.boolean("volume_correction", true);
   sc.zfm.remesh = solid.boolean("remesh", true);
-  sc.zfm.remesh_quality = solid.number("remesh_quality", 0.1);
+  sc.zfm.remesh_quality = solid.number("remesh_quality", 0.3);
   if (!(sc.zfm.remesh_quality > 0 && sc.zfm.remesh_quality < 1)) solid.fail("remesh_quality", "must be in (0, 1)");
   sc.zfm.velocity_extension = solid.choice("velocity_extension", {"interface", "core"}, "interface");
   for (Section& b : solid.table_array("bodies", sc.solid_backend != "none")) {

@@ -107,11 +107,11 @@ struct Scene {
   std::string solid_coupling = "conservative";
   /// ZFM's mesh and its upkeep (zfm/zfm_solid.hpp); SLS ignores them.
   struct ZfmSettings {
-    double mesh_size = 1.0;         ///< target element size, in fluid spacings
+    double mesh_size = 0.5;         ///< target element size, in fluid spacings
     double min_angle = 20.0;        ///< degrees, the mesher's minimum-angle bound (<= 30)
     bool volume_correction = true;  ///< minimize ||det A - 1||_2 after each advance
     bool remesh = true;             ///< re-mesh when quality falls below remesh_quality
-    double remesh_quality = 0.1;    ///< 4 sqrt(3) area / sum of squared edges (1: equilateral)
+    double remesh_quality = 0.3;    ///< 4 sqrt(3) area / sum of squared edges (1: equilateral)
     /// Where the boundary nodes' velocity is extrapolated from (linearly along the normal):
     /// "interface", the cells inside the solid (phi_s < 0), or "core", the cells where
     /// chi = 1 (phi_s < -eps), past the smeared mixture zone; zfm_solid.hpp has the

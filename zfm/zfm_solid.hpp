@@ -53,16 +53,20 @@
 /// A constant extension (as SLS extended its velocity before) was tried: it lags the boundary
 /// nodes of a rotating disk by O(dx) (max |sigma| / mu_s = 11.6 at 64^2).
 ///
-/// Stiff walls (open): with elements about the fluid spacing (mesh_size 0.75 to 1.5) the
-/// wall with mu_s = 200 grows node-scale noise exponentially at a rate that does not
-/// depend on dt (cfl 1, 0.5, 0.25 give the same history), so it is the semi-discrete
-/// coupling, not the time step: the stress the grid sees (ZZ nodal values sampled at the
-/// cell centres, then differenced) is not the adjoint of the node velocity (bilinear
-/// from the cells), and the mismatch can feed energy in. mesh_size 0.5 or 2 stays steady;
-/// area-averaged nodal stress instead of ZZ slows the growth (x1.3 per 0.5 time units
-/// instead of x2) without stopping it; the element stress sampled directly (P0) is worse.
-/// A transfer that is the adjoint of the interpolation (spread nodal forces, as immersed-
-/// boundary methods do) would be the fix to try.
+/// Stiff walls, and why elements are half the fluid spacing by default (solid.mesh_size
+/// 0.5): with elements about the fluid spacing (mesh_size 0.75 to 1.5) the wall with
+/// mu_s = 200 grows node-scale noise exponentially (x2 every 0.27 time units from t = 1
+/// at 51^2) at a rate that does not depend on dt (cfl 1, 0.45, 0.2 give the same
+/// history), so it is the semi-discrete coupling, not the time step: the stress the grid
+/// sees (ZZ nodal values sampled at the cell centres, then differenced) is not the
+/// adjoint of the node velocity (bilinear from the cells), and the mismatch can feed
+/// energy in. With mesh_size 0.5 the same wall is steady (max |u| inside 2e-8 at t = 10)
+/// and the displacements at mu_s = 2, 20, 200 are 1.7178e-2, 1.7214e-3, 1.7213e-4; the
+/// price is about 4 times the step of mesh_size 1 on the cavity. mesh_size 2 blew up at
+/// t = 0.56 (a re-mesh found crushed elements). Area-averaged nodal stress instead of
+/// ZZ slowed the growth without stopping it; the element stress sampled directly (P0)
+/// was worse. A transfer that is the adjoint of the interpolation (spread nodal forces,
+/// as immersed-boundary methods do) would remove the cause.
 #include <array>
 #include <functional>
 #include <vector>
