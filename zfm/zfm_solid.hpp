@@ -40,8 +40,8 @@
 /// side), exact within a band of 2 eps + 4 dx and clamped beyond it; it is negative at
 /// the cell centres that lie in a triangle. Periodic sides are handled by images.
 ///
-/// solid.velocity_extension, measured (33^2 cavity wall stepped at 0.9 of eq. (29), t = 3;
-/// rigid rotation of a disk, one turn, max |sigma| / mu_s). The linear extension takes
+/// solid.velocity_extension, measured with mesh_size 1 (33^2 cavity wall stepped at 0.9 of
+/// eq. (29), t = 3; rigid rotation of a disk, one turn, max |sigma| / mu_s). The linear extension takes
 /// its normal slope from the solid side only (level_set.hpp); before, the slope read the
 /// fluid beyond the kink, the default's wall crept (ratio 6.2) and "core" was needed:
 ///                      interface (default)        core
