@@ -9,13 +9,17 @@ namespace fsiv {
 
 /// CHOLMOD's supernodal solves call BLAS on small blocks: OpenBLAS's worker threads
 /// then spin (sched_yield) and double the CPU time for no speed-up (measured at 256^2:
-/// 1.9 CPUs busy, same wall time). One thread per solver process; runs in parallel
-/// come from processes (fsiv converge, ctest -j). Looked up at run time so that any
-/// BLAS works.
-void use_one_blas_thread() {
+/// 1.9 CPUs busy, same wall time). Debian's CHOLMOD also runs parts of its work in
+/// OpenMP regions (libgomp): on ZFM's volume correction its threads' waking and waiting
+/// took over a third of the samples (perf), and 40 steps of the 101^2 cavity took 11.9 s
+/// instead of 8.4 s beside another job. One thread per solver process; runs in parallel
+/// come from processes (fsiv converge, ctest -j). Both are looked up at run time, so
+/// that any BLAS works and OpenMP is not linked in by this code.
+void use_one_library_thread() {
   static const bool done = [] {
     using SetThreads = void (*)(int);
     if (auto f = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) f(1);
+    if (auto f = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "omp_set_num_threads"))) f(1);
     return true;
   }();
   (void)done;
@@ -23,7 +27,7 @@ void use_one_blas_thread() {
 
 SpdSolver::SpdSolver(std::string name, int refactor_after, double tolerance, int settle_solves)
     : name_(std::move(name)), refactor_after_(refactor_after), tolerance_(tolerance), settle_solves_(settle_solves) {
-  use_one_blas_thread();
+  use_one_library_thread();
 }
 
 void SpdSolver::set_matrix(SparseMatrix a) {

@@ -20,9 +20,10 @@
 
 namespace fsiv {
 
-/// Pins OpenBLAS (if it is the BLAS) to one thread, once per process: CHOLMOD's
-/// supernodal factorizations call BLAS on small blocks, and its worker threads spin.
-void use_one_blas_thread();
+/// Pins OpenBLAS (if it is the BLAS) and OpenMP (if a library brought it in) to one
+/// thread, once per process: CHOLMOD's supernodal factorizations call BLAS on small
+/// blocks and run OpenMP regions, and the worker threads spin.
+void use_one_library_thread();
 
 struct SolveReport {
   int iterations = 0;     ///< PCG iterations; 0 for a direct solve

@@ -94,7 +94,7 @@ struct VolumeCorrector::Factor {
 
 VolumeCorrector::VolumeCorrector(double max_step, VolumeMeasure measure)
     : factor_(std::make_unique<Factor>()), max_step_(max_step), measure_(measure) {
-  use_one_blas_thread();
+  use_one_library_thread();
 }
 VolumeCorrector::~VolumeCorrector() = default;
 VolumeCorrector::VolumeCorrector(VolumeCorrector&&) noexcept = default;
