@@ -26,7 +26,8 @@ double sign(double x) { return x > 0 ? 1.0 : (x < 0 ? -1.0 : 0.0); }
 
 /// A principal curvature k read at distance d from the zero contour, carried back to it:
 /// the level sets of a distance have k(d) = k0 / (1 + k0 d), so k0 = k / (1 - k d). The
-/// denominator is held in [1/2, 2], which covers |d| up to the radius of curvature.
+/// denominator is held in [1/2, 2], which covers d from -R/2 (inside) to R (outside) for
+/// a circle of radius R; beyond, the band is wider than the interface is round.
 double to_zero_contour(double k, double d) { return k / std::min(2.0, std::max(0.5, 1.0 - k * d)); }
 
 }  // namespace
