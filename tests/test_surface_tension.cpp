@@ -73,10 +73,16 @@ TEST_CASE("Static drop at La = 12000: spurious currents fall under refinement an
 namespace {
 
 /// Max |u| over the windows (0, 1], (1, 2], (2, 4], (4, 8] of a viscous drop (mu = 0.1,
-/// viscous time rho D^2 / mu = 6.4) at 32^2.
-std::vector<double> viscous_drop_history(const std::string& reinit_every, const std::vector<std::string>& extra = {}) {
-  std::vector<std::string> sets{"fluids.0.viscosity=0.1",         "fluids.1.viscosity=0.1", "time.end=8",
-                                "grid.nx=32",                     "grid.ny=32",             "interface.half_width=0.046875",
+/// viscous time rho D^2 / mu = 6.4) at n^2 (eps = 1.5 dx), run to t_end (windows past it
+/// stay 0).
+std::vector<double> viscous_drop_history(const std::string& reinit_every, const std::vector<std::string>& extra = {},
+                                         int n = 32, double t_end = 8) {
+  std::vector<std::string> sets{"fluids.0.viscosity=0.1",
+                                "fluids.1.viscosity=0.1",
+                                "time.end=" + test::num(t_end),
+                                "grid.nx=" + std::to_string(n),
+                                "grid.ny=" + std::to_string(n),
+                                "interface.half_width=" + test::num(1.5 / n),
                                 "interface.reinit_every=" + reinit_every};
   sets.insert(sets.end(), extra.begin(), extra.end());
   Simulation sim(test::scene("static_drop", sets), nullptr);
@@ -88,7 +94,7 @@ std::vector<double> viscous_drop_history(const std::string& reinit_every, const 
     while (sim.time() > edges[w] + 1e-12) ++w;
     windows[static_cast<size_t>(w)] = std::max(windows[static_cast<size_t>(w)], m);
   }
-  std::printf("viscous drop, reinit_every = %s%s: max|u| over (0,1] (1,2] (2,4] (4,8]: %.3e %.3e %.3e %.3e\n",
+  std::printf("viscous drop %d^2, reinit_every = %s%s: max|u| over (0,1] (1,2] (2,4] (4,8]: %.3e %.3e %.3e %.3e\n", n,
               reinit_every.c_str(), extra.empty() ? "" : (", " + extra.front()).c_str(), windows[0], windows[1],
               windows[2], windows[3]);
   return windows;
@@ -123,18 +129,7 @@ TEST_CASE("Balanced force with the defaults: currents fall from the start and do
 TEST_CASE("Balanced force with the defaults: the plateau falls at least as dx^2", "[surface_tension]") {
   // The largest |u| over t in (1, 2], when the plateau has been reached (t = 0.5 at
   // 64^2): measured 3.76e-5 at 32^2 and 8.1e-7 at 64^2.
-  auto plateau = [](int n) {
-    Simulation sim(test::scene("static_drop", {"fluids.0.viscosity=0.1", "fluids.1.viscosity=0.1", "time.end=2",
-                                               "grid.nx=" + std::to_string(n), "grid.ny=" + std::to_string(n),
-                                               "interface.half_width=" + test::num(1.5 / n)}),
-                   nullptr);
-    double m = 0;
-    while (sim.time() < sim.scene().t_end - 1e-12) {
-      double u = sim.step(sim.next_dt()).max_velocity;
-      if (sim.time() > 1.0) m = std::max(m, u);
-    }
-    return m;
-  };
+  auto plateau = [](int n) { return viscous_drop_history("2", {}, n, 2.0)[1]; };
   double coarse = plateau(32), fine = plateau(64);
   std::printf("viscous drop at rest, defaults: max|u| over t in (1, 2] at 32^2 %.3e, 64^2 %.3e (order %.2f)\n", coarse,
               fine, std::log2(coarse / fine));
