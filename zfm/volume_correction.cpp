@@ -129,9 +129,15 @@ VolumeCorrectionReport VolumeCorrector::correct(TriangleMesh& m, const std::vect
   //   (G D^-1 G^T + lambda I) y = r,   dx = -D^-1 G^T y,
   // the same step from a system of one row per residual (a node patch) instead of one per
   // free coordinate: half the size, and a factorization several times cheaper. It is
-  // factored afresh every iteration: keeping the factor across steps (a chord method)
+  // factored afresh at every call: keeping the factor across steps (a chord method)
   // left the error at 1e-11 instead of 1e-15 and let it run away on the elastic-wall
-  // cavity at t = 8.8.
+  // cavity at t = 8.8. Within a call, an iteration that follows one which left the
+  // error below 1e-6 with no node held back by the trust region reuses its factor and D:
+  // the nodes have moved by that correction only (1e-5 of a spacing on the cavity), so
+  // the chord step still takes the error from 1e-9 to 1e-12, and the factorization, two
+  // thirds of an iteration, is paid once a step. Larger errors (a re-mesh, the tests'
+  // dilated mesh) are factored afresh every iteration, and a chord step that gains less
+  // than tenfold is taken back and done again with a fresh factor.
   Eigen::VectorXd d_inv;
   auto factor = [&](const Sparse& G) {
     Eigen::VectorXd diag = Eigen::VectorXd::Zero(ndof);
@@ -148,13 +154,14 @@ VolumeCorrectionReport VolumeCorrector::correct(TriangleMesh& m, const std::vect
     if (llt.info() != Eigen::Success)
       throw std::runtime_error("ZFM volume correction: CHOLMOD could not factor G D^-1 G^T");
   };
+  bool chord = false;  // the last iteration's factor serves this one
   while (rep.final_error > tolerance && rep.iterations < max_iterations) {
     std::vector<Eigen::Triplet<double, int>> entries;
     Eigen::VectorXd r;
     residuals(m, axisymmetric, measure_, &dof, r, &entries);
     Sparse G(static_cast<int>(r.size()), ndof);
     G.setFromTriplets(entries.begin(), entries.end());
-    factor(G);
+    if (!chord) factor(G);
     const std::vector<Point2> before = m.x;
     Eigen::VectorXd dx = -(d_inv.asDiagonal() * (G.transpose() * llt.solve(r)));
     // Trust region: no node moves more than max_step in one iteration. Directions that
@@ -168,17 +175,24 @@ VolumeCorrectionReport VolumeCorrector::correct(TriangleMesh& m, const std::vect
         if (int d = dof[2 * n + c]; d >= 0) d2 += dx(d) * dx(d);
       largest = std::max(largest, std::sqrt(d2));
     }
-    if (largest > max_step_) dx *= max_step_ / largest;
+    const bool held_back = largest > max_step_;
+    if (held_back) dx *= max_step_ / largest;
     for (size_t n = 0; n < m.nodes(); ++n)
       for (int c = 0; c < 2; ++c)
         if (int d = dof[2 * n + c]; d >= 0) m.x[n][c] += dx(d);
     double err = volume_error(m, axisymmetric, measure_);
+    if (chord && !(err < 0.1 * rep.final_error)) {  // the kept factor no longer serves: again, factored
+      m.x = before;
+      chord = false;
+      continue;
+    }
     ++rep.iterations;
     if (!(err < rep.final_error)) {  // no progress (at the least-squares minimum): undo
       m.x = before;
       break;
     }
     bool stalled = err > 0.9 * rep.final_error;  // at the least-squares floor
+    chord = !held_back && err < 1e-6;
     rep.final_error = err;
     if (stalled) break;
   }

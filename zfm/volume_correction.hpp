@@ -15,9 +15,11 @@
 ///   (G^T G + lambda D) dx = -G^T r,   D = diag(G^T G),  lambda = 1e-6,
 ///
 /// computed in the equivalent dual form (G D^-1 G^T + lambda I) y = r, dx = -D^-1 G^T y
-/// (one unknown per residual instead of per free coordinate), solved sparse with CHOLMOD (SuiteSparse; simplicial: the systems are small, and the
-/// supernodal path would wake BLAS threads for nothing). The ordering and symbolic
-/// factor are kept while the mesh's topology and held nodes stay the same. The Levenberg term makes the step the
+/// (one unknown per residual instead of per free coordinate), solved sparse with
+/// CHOLMOD's supernodal Cholesky (SuiteSparse; 688 against 771 ms a step simplicial on
+/// the 201^2 cavity). The ordering and symbolic factor are kept while the mesh's
+/// topology and held nodes stay the same; the numeric factor is computed once a call
+/// (volume_correction.cpp says why). The Levenberg term makes the step the
 /// smallest one (in the D-norm) when the mesh has more free coordinates than elements,
 /// and the least-squares step when walls hold so many nodes that it has fewer; a trust
 /// region caps each node's move per iteration (`max_step`), and the iteration stops
