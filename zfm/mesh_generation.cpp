@@ -174,6 +174,26 @@ Loop clean_loop(const Loop& loop, const std::vector<bool>& locked, double min_ed
   return out;
 }
 
+void cut_creases(Loop& loop, Loop& reference, std::vector<bool>& locked, double max_sharpening, double h) {
+  auto turn = [](const Point2& p, const Point2& k, const Point2& q) {
+    const Point2 a = k - p, b = q - k;
+    return std::atan2(a.x() * b.y() - a.y() * b.x(), a.dot(b));
+  };
+  for (bool cut = true; cut && loop.size() > 3;) {
+    cut = false;
+    for (size_t k = 0; k < loop.size() && loop.size() > 3; ++k) {
+      const size_t n = loop.size(), p = (k + n - 1) % n, q = (k + 1) % n;
+      if (locked[k] || (loop[k] - loop[p]).norm() >= h || (loop[q] - loop[k]).norm() >= h) continue;
+      const double sharpening = turn(loop[p], loop[k], loop[q]) - turn(reference[p], reference[k], reference[q]);
+      if (turn(loop[p], loop[k], loop[q]) <= 0 || sharpening <= max_sharpening) continue;
+      loop.erase(loop.begin() + static_cast<long>(k));
+      reference.erase(reference.begin() + static_cast<long>(k));
+      locked.erase(locked.begin() + static_cast<long>(k));
+      cut = true;
+    }
+  }
+}
+
 TriangleMesh mesh_loops(const std::vector<Loop>& loops, const std::function<bool(const Point2&)>& inside, double h,
                         double min_angle_degrees) {
   Cdt cdt;

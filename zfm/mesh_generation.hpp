@@ -34,6 +34,16 @@ std::vector<Loop> shape_boundary(const Shape& region, const Grid& grid, double h
 /// tiny edge into a cluster of slivers. `locked` has one flag per point.
 Loop clean_loop(const Loop& loop, const std::vector<bool>& locked, double min_edge);
 
+/// Cuts off the creases of a deformed boundary: a convex corner whose turn is sharper than
+/// at the same nodes of the resting shape (`reference`, one point per point of `loop`) by
+/// more than `max_sharpening` radians, with both its edges shorter than `h`. Re-meshing
+/// such a corner gives a triangle of three boundary nodes whose reference positions lie
+/// on one chord of the resting boundary: an element with no reference area (the
+/// droplet's sphere, its pole dented by the jet). The corner is finer than the fluid grid
+/// can resolve; the volume correction restores the little volume cut off. Locked points
+/// (on a domain side) stay. The three vectors keep one entry per point.
+void cut_creases(Loop& loop, Loop& reference, std::vector<bool>& locked, double max_sharpening, double h);
+
 /// Triangulates the loops; keeps the triangles whose centroid satisfies `inside`.
 /// x = X = the node positions; `side` is left empty (mark_sides fills it).
 TriangleMesh mesh_loops(const std::vector<Loop>& loops, const std::function<bool(const Point2&)>& inside, double h,

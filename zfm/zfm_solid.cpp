@@ -351,6 +351,20 @@ void ZfmSolid::maintain_quality(Body& b, double t) {
                              ", below solid.remesh_quality = " + std::to_string(settings_.remesh_quality) +
                              ", and solid.remesh = false");
   remesh(b);
+  // The new nodes' reference positions are interpolated from the old mesh, so the new
+  // elements' reference volumes miss their current ones (by 7e-3 in the L2 norm of
+  // det A - 1 at the 51^2 cavity's re-mesh). Left to the volume correction, that gap was
+  // closed by moving the nodes, a few 1e-4 a step for tens of steps: a kick that raised
+  // max |u| inside the wall fourfold. The same correction is applied to the reference
+  // positions instead, with the current ones as its target: a re-mesh moves no node.
+  {
+    TriangleMesh swapped = b.mesh;
+    std::swap(swapped.x, swapped.X);
+    std::vector<std::array<bool, 2>> fixed(swapped.nodes());
+    for (size_t n = 0; n < swapped.nodes(); ++n) fixed[n] = held(swapped.side[n]);
+    VolumeCorrector(0.1 * h_, VolumeMeasure::nodal).correct(swapped, fixed, grid_.axisymmetric(), 1e-12, 20);
+    b.mesh.X = std::move(swapped.x);
+  }
   // The new nodes' reference positions come from the old mesh; where that was crushed
   // (the droplet's sphere, its pole drawn onto the axis by the collapsing neck), they
   // can give an element no reference area: the solid is torn, and the run stops here
@@ -381,13 +395,15 @@ void ZfmSolid::remesh(Body& b) const {
   std::map<int, bool> used;
   for (const auto& e : edges) {
     if (used[e[0]]) continue;
-    Loop loop;
+    Loop loop, reference;
     std::vector<bool> on_side;
     for (int n = e[0]; !used[n]; n = next.at(n)) {
       used[n] = true;
       loop.push_back(old.x[n]);
+      reference.push_back(old.X[n]);
       on_side.push_back(old.side[n] != 0);
     }
+    cut_creases(loop, reference, on_side, max_crease_sharpening, h_);
     loop = clean_loop(loop, on_side, 0.2 * h_);
     if (loop.size() >= 3) loops.push_back(std::move(loop));
   }

@@ -25,8 +25,12 @@
 ///                      Gauss-Newton, at most 2 iterations a step, each node moving at
 ///                      most 0.02 h per iteration;
 ///   quality            min element quality; below solid.remesh_quality (or an inverted
-///                      element) the current shape is re-meshed and X transferred by
-///                      linear interpolation, or, with solid.remesh = false, the run
+///                      element) the current shape is re-meshed (its boundary's creases,
+///                      corners turned over 45 degrees sharper than at rest, cut off:
+///                      cut_creases) and X transferred by linear interpolation, then
+///                      corrected so that each node patch's reference volume equals its
+///                      current one (the volume correction with x and X swapped: the
+///                      re-mesh moves no node), or, with solid.remesh = false, the run
 ///                      stops naming the element, the time and the quality;
 ///   FE stress          per element A = dx/dX, sigma = mu_s (A A^T - I), hoop
 ///                      mu_s ((r/R)^2 - 1) when axisymmetric (eq. 5, 6);
@@ -136,6 +140,9 @@ class ZfmSolid final : public SolidModel {
   /// A re-meshed element stretched further than this from its transferred reference
   /// shape stops the run (a continuum is not stretched a hundredfold).
   static constexpr double max_remesh_stretch = 100.0;
+  /// A boundary corner that turns this much (radians, 45 degrees) sharper than at rest is
+  /// cut off before re-meshing (cut_creases).
+  static constexpr double max_crease_sharpening = M_PI / 4;
   void maintain_quality(Body& b, double t);
   void remesh(Body& b) const;
   void fill_velocity_ghosts(CellField& uc, CellField& vc) const;
