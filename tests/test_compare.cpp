@@ -95,7 +95,9 @@ TEST_CASE("ZFM re-meshes a sheared disk and keeps its stress, and with re-meshin
               "area drift %.3e\n", d.extra.at(3), d.extra.at(0), d.max_stress, exact, d.volume_change);
   CHECK(d.extra.at(3) >= 1);
   CHECK(d.max_stress == Approx(exact).epsilon(0.05));
-  CHECK(std::fabs(d.volume_change) < 1e-3);
+  // The re-mesh moves no node and corrects the transferred reference to the current
+  // patch volumes, so the area is kept to round-off (5.8e-13 measured).
+  CHECK(std::fabs(d.volume_change) < 1e-9);
 
   std::ostringstream err;
   auto* old = std::cerr.rdbuf(err.rdbuf());

@@ -1,5 +1,6 @@
 // The ZFM back-end: Zienkiewicz-Zhu recovery, the volume correction, and the scenes of
 // the SLS issue (Couette sandwich, rigid motion) with solid.backend = "zfm".
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
@@ -87,6 +88,41 @@ TEST_CASE("ZFM re-mesh: a folded boundary with a crushed edge is made simple bef
   double shortest = 1e9;
   for (size_t k = 0; k < clean.size(); ++k) shortest = std::min(shortest, (clean[k] - clean[(k + 1) % clean.size()]).norm());
   CHECK(shortest >= 0.01);
+}
+
+TEST_CASE("ZFM re-mesh: a crease the deformation made is cut off, a corner the shape has at rest stays", "[zfm]") {
+  // A circle of 32 nodes (edges 0.059) at rest; now node 8 is pushed 0.075 inward, its
+  // neighbours 7 and 9 left where they were: corners at 7 and 9 that turn 55 degrees more
+  // than at rest (the droplet's dented pole). A square's corners turn 90 degrees at rest
+  // and as much now.
+  Loop circle, dented;
+  for (int k = 0; k < 32; ++k) {
+    const double a = 2 * M_PI * k / 32;
+    circle.emplace_back(0.3 * std::cos(a), 0.3 * std::sin(a));
+  }
+  dented = circle;
+  dented[8] *= 0.75;
+  Loop reference = circle;
+  std::vector<bool> locked(32, false);
+  cut_creases(dented, reference, locked, M_PI / 4, 0.1);
+  CHECK(dented.size() == 30);
+  CHECK(reference.size() == dented.size());
+  CHECK(locked.size() == dented.size());
+  CHECK(std::find(dented.begin(), dented.end(), circle[8] * 0.75) != dented.end());  // the dent itself is concave
+  CHECK(std::find(dented.begin(), dented.end(), circle[7]) == dented.end());
+  CHECK(std::find(dented.begin(), dented.end(), circle[9]) == dented.end());
+
+  Loop square{{0, 0}, {0.05, 0}, {0.05, 0.05}, {0, 0.05}}, square_reference = square;
+  std::vector<bool> free(4, false);
+  cut_creases(square, square_reference, free, M_PI / 4, 0.1);
+  CHECK(square.size() == 4);
+  // the same crease on a node held by a domain side stays
+  Loop held = circle, held_reference = circle;
+  held[8] *= 0.75;
+  std::vector<bool> lock(32, false);
+  lock[7] = lock[9] = true;
+  cut_creases(held, held_reference, lock, M_PI / 4, 0.1);
+  CHECK(held.size() == 32);
 }
 
 TEST_CASE("ZZ recovery: exact for a linear field, one order above the element values for a quadratic", "[zfm]") {
