@@ -4,6 +4,7 @@
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/SparseCore>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -87,7 +88,17 @@ double volume_error(const TriangleMesh& m, bool axisymmetric, VolumeMeasure meas
 
 struct VolumeCorrector::Factor {
   Eigen::CholmodSupernodalLLT<Sparse> llt;
-  bool analysed = false;
+  bool analysed = false, factored = false;
+  // M's pattern, and where each product G_ac G_bc of a column c of G lands in M's
+  // values (in the order of G's nonzeros): M is refilled in place, without a sparse
+  // product or an allocation (a product and its allocations took 150 ms a step at 201^2).
+  Sparse M;
+  std::vector<int> landing, diagonal;
+  // G the same way: where each gradient entry of `residuals` lands in G's values.
+  Sparse G;
+  std::vector<int> g_landing;
+  std::vector<Eigen::Triplet<double, int>> entries;
+  Eigen::Index g_nonzeros = -1;
   size_t elements = 0;
   int dofs = 0;
 };
@@ -126,26 +137,58 @@ VolumeCorrectionReport VolumeCorrector::correct(TriangleMesh& m, const std::vect
   auto& llt = factor_->llt;
   // The step (G^T G + lambda D) dx = -G^T r is computed in its dual form: by the
   // push-through identity (G^T G + lambda D)^-1 G^T = D^-1 G^T (G D^-1 G^T + lambda I)^-1,
-  //   (G D^-1 G^T + lambda I) y = r,   dx = -D^-1 G^T y,
+  //   M y = r,  M = G D^-1 G^T + lambda I,   dx = -D^-1 G^T y,
   // the same step from a system of one row per residual (a node patch) instead of one per
-  // free coordinate: half the size, and a factorization several times cheaper. It is
-  // factored afresh at every call: keeping the factor across steps (a chord method)
-  // left the error at 1e-11 instead of 1e-15 and let it run away on the elastic-wall
-  // cavity at t = 8.8. Within a call, an iteration that follows one which left the
-  // error below 1e-6 with no node held back by the trust region reuses its factor and D:
-  // the nodes have moved by that correction only (1e-5 of a spacing on the cavity), so
-  // the chord step still takes the error from 1e-9 to 1e-12, and the factorization, two
-  // thirds of an iteration, is paid once a step. Larger errors (a re-mesh, the tests'
-  // dilated mesh) are factored afresh every iteration, and a chord step that gains less
-  // than tenfold is taken back and done again with a fresh factor.
-  Eigen::VectorXd d_inv;
-  auto factor = [&](const Sparse& G) {
-    Eigen::VectorXd diag = Eigen::VectorXd::Zero(ndof);
-    for (int c = 0; c < G.outerSize(); ++c)
-      for (Sparse::InnerIterator it(G, c); it; ++it) diag(c) += it.value() * it.value();
-    d_inv = diag.unaryExpr([](double v) { return v > 0 ? 1.0 / v : 0.0; });
-    Sparse M = G * d_inv.asDiagonal() * Sparse(G.transpose());
-    for (int k = 0; k < M.rows(); ++k) M.coeffRef(k, k) += 1e-6;
+  // free coordinate: half the size, and a factorization several times cheaper.
+  // M changes little from one iteration or step to the next (the nodes move by 1e-5 of a
+  // spacing a step on the cavity), so the Cholesky factor of an earlier M is kept and
+  // preconditions conjugate gradients on the current one, to a residual of 1e-12 of r:
+  // the step is the exact one, at a few solves with the kept factor instead of a new
+  // factorization (two thirds of an iteration's cost, and growing faster than the
+  // mesh). When CG needs more than max_cg_iterations, M is factored afresh. (Using the
+  // kept factor as if it were exact, a chord method, left the error at 1e-11 instead of
+  // 1e-15 and let it run away on the elastic-wall cavity at t = 8.8.)
+  auto position_in = [](const Sparse& A, Eigen::Index row, Eigen::Index col) {
+    const int* first = A.innerIndexPtr() + A.outerIndexPtr()[col];
+    const int* last = A.innerIndexPtr() + A.outerIndexPtr()[col + 1];
+    const int* at = std::lower_bound(first, last, static_cast<int>(row));
+    if (at == last || *at != row) throw std::logic_error("ZFM volume correction: an entry outside the planned pattern");
+    return static_cast<int>(at - A.innerIndexPtr());
+  };
+  auto plan_gradient = [&](const std::vector<Eigen::Triplet<double, int>>& entries, Eigen::Index rows) {
+    Factor& f = *factor_;
+    f.G = Sparse(static_cast<int>(rows), ndof);
+    f.G.setFromTriplets(entries.begin(), entries.end());
+    f.G.makeCompressed();
+    f.g_landing.resize(entries.size());
+    for (size_t k = 0; k < entries.size(); ++k) f.g_landing[k] = position_in(f.G, entries[k].row(), entries[k].col());
+    f.g_nonzeros = -1;  // M's plan follows G's pattern
+  };
+  auto plan_product = [&](const Sparse& G) {
+    Factor& f = *factor_;
+    std::vector<Eigen::Triplet<double, int>> pattern;
+    for (int c = 0; c < G.outerSize(); ++c) {
+      const Eigen::Index begin = G.outerIndexPtr()[c], end = G.outerIndexPtr()[c + 1];
+      for (Eigen::Index a = begin; a < end; ++a)
+        for (Eigen::Index b = begin; b < end; ++b) pattern.emplace_back(G.innerIndexPtr()[a], G.innerIndexPtr()[b], 0.0);
+    }
+    for (Eigen::Index k = 0; k < G.rows(); ++k) pattern.emplace_back(static_cast<int>(k), static_cast<int>(k), 0.0);
+    f.M = Sparse(G.rows(), G.rows());
+    f.M.setFromTriplets(pattern.begin(), pattern.end());
+    f.M.makeCompressed();
+    f.analysed = f.factored = false;
+    f.landing.clear();
+    auto position = [&](Eigen::Index row, Eigen::Index col) { return position_in(f.M, row, col); };
+    for (int c = 0; c < G.outerSize(); ++c) {
+      const Eigen::Index begin = G.outerIndexPtr()[c], end = G.outerIndexPtr()[c + 1];
+      for (Eigen::Index a = begin; a < end; ++a)
+        for (Eigen::Index b = begin; b < end; ++b) f.landing.push_back(position(G.innerIndexPtr()[a], G.innerIndexPtr()[b]));
+    }
+    f.diagonal.resize(static_cast<size_t>(f.M.rows()));
+    for (Eigen::Index k = 0; k < f.M.rows(); ++k) f.diagonal[static_cast<size_t>(k)] = position(k, k);
+    f.g_nonzeros = G.nonZeros();
+  };
+  auto factor = [&](const Sparse& M) {
     if (!factor_->analysed) {
       llt.analyzePattern(M);
       factor_->analysed = true;
@@ -153,17 +196,55 @@ VolumeCorrectionReport VolumeCorrector::correct(TriangleMesh& m, const std::vect
     llt.factorize(M);
     if (llt.info() != Eigen::Success)
       throw std::runtime_error("ZFM volume correction: CHOLMOD could not factor G D^-1 G^T");
+    factor_->factored = true;
   };
-  bool chord = false;  // the last iteration's factor serves this one
+  auto solve = [&](const Sparse& M, const Eigen::VectorXd& r) -> Eigen::VectorXd {
+    if (factor_->factored) {
+      Eigen::VectorXd y = Eigen::VectorXd::Zero(r.size()), res = r, z = llt.solve(res), p = z;
+      double rz = res.dot(z);
+      const double target = 1e-12 * r.norm();
+      for (int k = 0; k < max_cg_iterations && std::isfinite(rz); ++k) {
+        const Eigen::VectorXd Mp = M * p;
+        const double alpha = rz / p.dot(Mp);
+        y += alpha * p;
+        res -= alpha * Mp;
+        if (res.norm() <= target) return y;
+        z = llt.solve(res);
+        const double rz_next = res.dot(z);
+        p = z + (rz_next / rz) * p;
+        rz = rz_next;
+      }
+    }
+    factor(M);
+    ++rep.factorizations;
+    return llt.solve(r);
+  };
   while (rep.final_error > tolerance && rep.iterations < max_iterations) {
-    std::vector<Eigen::Triplet<double, int>> entries;
+    std::vector<Eigen::Triplet<double, int>>& entries = factor_->entries;
+    entries.clear();
     Eigen::VectorXd r;
     residuals(m, axisymmetric, measure_, &dof, r, &entries);
-    Sparse G(static_cast<int>(r.size()), ndof);
-    G.setFromTriplets(entries.begin(), entries.end());
-    if (!chord) factor(G);
+    Sparse& G = factor_->G;
+    if (factor_->g_landing.size() != entries.size() || G.rows() != r.size()) plan_gradient(entries, r.size());
+    std::fill(G.valuePtr(), G.valuePtr() + G.nonZeros(), 0.0);
+    for (size_t k = 0; k < entries.size(); ++k) G.valuePtr()[factor_->g_landing[k]] += entries[k].value();
+    Eigen::VectorXd diag = Eigen::VectorXd::Zero(ndof);
+    for (int c = 0; c < G.outerSize(); ++c)
+      for (Sparse::InnerIterator it(G, c); it; ++it) diag(c) += it.value() * it.value();
+    const Eigen::VectorXd d_inv = diag.unaryExpr([](double v) { return v > 0 ? 1.0 / v : 0.0; });
+    Sparse& M = factor_->M;
+    if (factor_->g_nonzeros != G.nonZeros()) plan_product(G);
+    std::fill(M.valuePtr(), M.valuePtr() + M.nonZeros(), 0.0);
+    const double* g = G.valuePtr();
+    const int* landing = factor_->landing.data();
+    for (int c = 0; c < G.outerSize(); ++c) {
+      const Eigen::Index begin = G.outerIndexPtr()[c], end = G.outerIndexPtr()[c + 1];
+      for (Eigen::Index a = begin; a < end; ++a)
+        for (Eigen::Index b = begin; b < end; ++b) M.valuePtr()[*landing++] += g[a] * g[b] * d_inv(c);
+    }
+    for (int k : factor_->diagonal) M.valuePtr()[k] += 1e-6;
     const std::vector<Point2> before = m.x;
-    Eigen::VectorXd dx = -(d_inv.asDiagonal() * (G.transpose() * llt.solve(r)));
+    Eigen::VectorXd dx = -(d_inv.asDiagonal() * (G.transpose() * solve(M, r)));
     // Trust region: no node moves more than max_step in one iteration. Directions that
     // G barely sees (where it is close to rank deficient) would otherwise take large
     // moves for a tiny gain, and the grid's velocity never brings such element-scale
@@ -175,24 +256,17 @@ VolumeCorrectionReport VolumeCorrector::correct(TriangleMesh& m, const std::vect
         if (int d = dof[2 * n + c]; d >= 0) d2 += dx(d) * dx(d);
       largest = std::max(largest, std::sqrt(d2));
     }
-    const bool held_back = largest > max_step_;
-    if (held_back) dx *= max_step_ / largest;
+    if (largest > max_step_) dx *= max_step_ / largest;
     for (size_t n = 0; n < m.nodes(); ++n)
       for (int c = 0; c < 2; ++c)
         if (int d = dof[2 * n + c]; d >= 0) m.x[n][c] += dx(d);
     double err = volume_error(m, axisymmetric, measure_);
-    if (chord && !(err < 0.1 * rep.final_error)) {  // the kept factor no longer serves: again, factored
-      m.x = before;
-      chord = false;
-      continue;
-    }
     ++rep.iterations;
     if (!(err < rep.final_error)) {  // no progress (at the least-squares minimum): undo
       m.x = before;
       break;
     }
     bool stalled = err > 0.9 * rep.final_error;  // at the least-squares floor
-    chord = !held_back && err < 1e-6;
     rep.final_error = err;
     if (stalled) break;
   }

@@ -15,11 +15,14 @@
 ///   (G^T G + lambda D) dx = -G^T r,   D = diag(G^T G),  lambda = 1e-6,
 ///
 /// computed in the equivalent dual form (G D^-1 G^T + lambda I) y = r, dx = -D^-1 G^T y
-/// (one unknown per residual instead of per free coordinate), solved sparse with
-/// CHOLMOD's supernodal Cholesky (SuiteSparse; 688 against 771 ms a step simplicial on
-/// the 201^2 cavity). The ordering and symbolic factor are kept while the mesh's
-/// topology and held nodes stay the same; the numeric factor is computed once a call
-/// (volume_correction.cpp says why). The Levenberg term makes the step the
+/// (one unknown per residual instead of per free coordinate), solved by conjugate
+/// gradients preconditioned with a kept CHOLMOD supernodal Cholesky factor of an
+/// earlier M (SuiteSparse), refactored only when CG needs more than 10 iterations (4 or
+/// 5 reach 1e-12 on the cavity). While the mesh's topology and held nodes stay the
+/// same, G and M are refilled in place on their planned patterns, and the ordering and
+/// symbolic factor are kept. Per step on the cavity (bench_solid_step) this took the
+/// correction from 120 to 21 ms at 101^2 and from 1051 to 134 ms at 201^2. The
+/// Levenberg term makes the step the
 /// smallest one (in the D-norm) when the mesh has more free coordinates than elements,
 /// and the least-squares step when walls hold so many nodes that it has fewer; a trust
 /// region caps each node's move per iteration (`max_step`), and the iteration stops
@@ -50,6 +53,7 @@ struct VolumeCorrectionReport {
   int iterations = 0;
   double initial_error = 0.0, final_error = 0.0;  ///< volume_error before and after
   double max_displacement = 0.0;                  ///< max over nodes of |dx|, length units
+  int factorizations = 0;                         ///< fresh Cholesky factors of M this call
 };
 
 class VolumeCorrector {
@@ -65,6 +69,9 @@ class VolumeCorrector {
                                  double tolerance = 1e-12, int max_iterations = 10);
   /// Forgets the symbolic factor (call after a re-mesh).
   void reset();
+  /// Conjugate-gradient iterations preconditioned by the kept factor before M is
+  /// factored afresh (volume_correction.cpp says why).
+  static constexpr int max_cg_iterations = 10;
 
  private:
   struct Factor;
