@@ -356,7 +356,8 @@ void ZfmSolid::maintain_quality(Body& b, double t) {
   // det A - 1 at the 51^2 cavity's re-mesh). Left to the volume correction, that gap was
   // closed by moving the nodes, a few 1e-4 a step for tens of steps: a kick that raised
   // max |u| inside the wall fourfold. The same correction is applied to the reference
-  // positions instead, with the current ones as its target: a re-mesh moves no node.
+  // positions instead, with the current ones as its target: a re-mesh moves no node, and
+  // the kick is 2.5-fold (what is left comes from the re-meshed stress).
   {
     TriangleMesh swapped = b.mesh;
     std::swap(swapped.x, swapped.X);
