@@ -184,8 +184,8 @@ void cut_creases(Loop& loop, Loop& reference, std::vector<bool>& locked, double 
     for (size_t k = 0; k < loop.size() && loop.size() > 3; ++k) {
       const size_t n = loop.size(), p = (k + n - 1) % n, q = (k + 1) % n;
       if (locked[k] || (loop[k] - loop[p]).norm() >= h || (loop[q] - loop[k]).norm() >= h) continue;
-      const double sharpening = turn(loop[p], loop[k], loop[q]) - turn(reference[p], reference[k], reference[q]);
-      if (turn(loop[p], loop[k], loop[q]) <= 0 || sharpening <= max_sharpening) continue;
+      const double now = turn(loop[p], loop[k], loop[q]);
+      if (now <= 0 || now - turn(reference[p], reference[k], reference[q]) <= max_sharpening) continue;
       loop.erase(loop.begin() + static_cast<long>(k));
       reference.erase(reference.begin() + static_cast<long>(k));
       locked.erase(locked.begin() + static_cast<long>(k));

@@ -178,14 +178,13 @@ VolumeCorrectionReport VolumeCorrector::correct(TriangleMesh& m, const std::vect
     f.M.makeCompressed();
     f.analysed = f.factored = false;
     f.landing.clear();
-    auto position = [&](Eigen::Index row, Eigen::Index col) { return position_in(f.M, row, col); };
     for (int c = 0; c < G.outerSize(); ++c) {
       const Eigen::Index begin = G.outerIndexPtr()[c], end = G.outerIndexPtr()[c + 1];
       for (Eigen::Index a = begin; a < end; ++a)
-        for (Eigen::Index b = begin; b < end; ++b) f.landing.push_back(position(G.innerIndexPtr()[a], G.innerIndexPtr()[b]));
+        for (Eigen::Index b = begin; b < end; ++b) f.landing.push_back(position_in(f.M, G.innerIndexPtr()[a], G.innerIndexPtr()[b]));
     }
     f.diagonal.resize(static_cast<size_t>(f.M.rows()));
-    for (Eigen::Index k = 0; k < f.M.rows(); ++k) f.diagonal[static_cast<size_t>(k)] = position(k, k);
+    for (Eigen::Index k = 0; k < f.M.rows(); ++k) f.diagonal[static_cast<size_t>(k)] = position_in(f.M, k, k);
     f.g_nonzeros = G.nonZeros();
   };
   auto factor = [&](const Sparse& M) {
@@ -216,7 +215,6 @@ VolumeCorrectionReport VolumeCorrector::correct(TriangleMesh& m, const std::vect
       }
     }
     factor(M);
-    ++rep.factorizations;
     return llt.solve(r);
   };
   while (rep.final_error > tolerance && rep.iterations < max_iterations) {

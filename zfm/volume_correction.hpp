@@ -53,7 +53,6 @@ struct VolumeCorrectionReport {
   int iterations = 0;
   double initial_error = 0.0, final_error = 0.0;  ///< volume_error before and after
   double max_displacement = 0.0;                  ///< max over nodes of |dx|, length units
-  int factorizations = 0;                         ///< fresh Cholesky factors of M this call
 };
 
 class VolumeCorrector {

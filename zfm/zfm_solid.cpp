@@ -78,6 +78,12 @@ std::array<bool, 2> ZfmSolid::held(unsigned bits) const {
   return fixed;
 }
 
+std::vector<std::array<bool, 2>> ZfmSolid::held_coordinates(const TriangleMesh& m) const {
+  std::vector<std::array<bool, 2>> fixed(m.nodes());
+  for (size_t n = 0; n < m.nodes(); ++n) fixed[n] = held(m.side[n]);
+  return fixed;
+}
+
 std::vector<Point2> ZfmSolid::image_shifts(const TriangleMesh& m) const {
   // Every periodic copy of the mesh that overlaps the domain: a body sheared across a
   // periodic side can travel more than one period (the Couette sandwich's top does).
@@ -321,9 +327,7 @@ void ZfmSolid::advance(const FluidState& state, double dt) {
                                  std::to_string(state.t + dt));
     if (settings_.volume_correction) {
       Stopwatch sw(timings_.volume_correction);
-      std::vector<std::array<bool, 2>> fixed(m.nodes());
-      for (size_t n = 0; n < m.nodes(); ++n) fixed[n] = held(m.side[n]);
-      VolumeCorrectionReport rep = b.corrector.correct(m, fixed, grid_.axisymmetric(), 1e-10, 2);
+      VolumeCorrectionReport rep = b.corrector.correct(m, held_coordinates(m), grid_.axisymmetric(), 1e-10, 2);
       b.last_correction = rep.max_displacement;
       b.last_volume_error = rep.final_error;
     } else {
@@ -361,9 +365,8 @@ void ZfmSolid::maintain_quality(Body& b, double t) {
   {
     TriangleMesh swapped = b.mesh;
     std::swap(swapped.x, swapped.X);
-    std::vector<std::array<bool, 2>> fixed(swapped.nodes());
-    for (size_t n = 0; n < swapped.nodes(); ++n) fixed[n] = held(swapped.side[n]);
-    VolumeCorrector(0.1 * h_, VolumeMeasure::nodal).correct(swapped, fixed, grid_.axisymmetric(), 1e-12, 20);
+    VolumeCorrector(0.1 * h_, VolumeMeasure::nodal)
+        .correct(swapped, held_coordinates(swapped), grid_.axisymmetric(), 1e-12, 20);
     b.mesh.X = std::move(swapped.x);
   }
   // The new nodes' reference positions come from the old mesh; where that was crushed

@@ -148,6 +148,8 @@ class ZfmSolid final : public SolidModel {
   void fill_velocity_ghosts(CellField& uc, CellField& vc) const;
   Point2 velocity_at(const CellField& uc, const CellField& vc, Point2 p) const;
   std::array<bool, 2> held(unsigned side_bits) const;
+  /// held() for every node of `m`: the volume correction's fixed coordinates.
+  std::vector<std::array<bool, 2>> held_coordinates(const TriangleMesh& m) const;
   double body_volume(const Body& b) const;
   std::vector<Point2> image_shifts(const TriangleMesh& m) const;
 
