@@ -96,7 +96,7 @@ TEST_CASE("ZFM re-meshes a sheared disk and keeps its stress, and with re-meshin
   CHECK(d.extra.at(3) >= 1);
   CHECK(d.max_stress == Approx(exact).epsilon(0.05));
   // The re-mesh moves no node and corrects the transferred reference to the current
-  // patch volumes, so the area is kept to round-off (5.8e-13 measured).
+  // patch volumes, so the area is kept to round-off (1.4e-12 measured).
   CHECK(std::fabs(d.volume_change) < 1e-9);
 
   std::ostringstream err;
