@@ -7,17 +7,28 @@
 
 namespace fsiv {
 
+namespace {
+
+double cell_average_at_node(const CellField& f, int i, int j) {
+  return 0.25 * (f(i - 1, j - 1) + f(i, j - 1) + f(i - 1, j) + f(i, j));
+}
+
+}  // namespace
+
 void add_conservative_coupling(const Grid& g, const BoundaryConditions& bc, CellStress s, const CellField& phi,
                                double eps, const CellField& rho, VelocityField& accel) {
+  CellField chi(g);
   for_each_cell(g, [&](int i, int j) {  // chi sigma
-    double chi = 1.0 - smoothed_heaviside(phi(i, j), eps);
-    s.xx(i, j) *= chi;
-    s.yy(i, j) *= chi;
-    s.xy(i, j) *= chi;
-    s.tt(i, j) *= chi;
+    chi(i, j) = 1.0 - smoothed_heaviside(phi(i, j), eps);
+    s.xx(i, j) *= chi(i, j);
+    s.yy(i, j) *= chi(i, j);
+    s.xy(i, j) *= chi(i, j);
+    s.tt(i, j) *= chi(i, j);
   });
-  for (CellField* f : {&s.xx, &s.yy, &s.xy, &s.tt}) bc.fill_ghosts(*f);
-  auto node_xy = [&](int i, int j) { return 0.25 * (s.xy(i - 1, j - 1) + s.xy(i, j - 1) + s.xy(i - 1, j) + s.xy(i, j)); };
+  for (CellField* f : {&s.xx, &s.yy, &s.xy, &s.tt, &chi}) bc.fill_ghosts(*f);
+  auto node_xy = [&](int i, int j) {
+    return s.xy_node ? cell_average_at_node(chi, i, j) * (*s.xy_node)(i, j) : cell_average_at_node(s.xy, i, j);
+  };
   for (int j = 0; j < accel.u.nj(); ++j)
     for (int i = 0; i < accel.u.ni(); ++i) {
       double r = g.radius(g.x_node(i));
@@ -39,7 +50,7 @@ void add_conservative_coupling(const Grid& g, const BoundaryConditions& bc, Cell
 void add_split_coupling(const Grid& g, const BoundaryConditions& bc, CellStress s, CellField phi, double eps,
                         const CellField& rho, VelocityField& accel) {
   for (CellField* f : {&s.xx, &s.yy, &s.xy, &phi}) bc.fill_ghosts(*f);
-  auto node_xy = [&](int i, int j) { return 0.25 * (s.xy(i - 1, j - 1) + s.xy(i, j - 1) + s.xy(i - 1, j) + s.xy(i, j)); };
+  auto node_xy = [&](int i, int j) { return s.xy_node ? (*s.xy_node)(i, j) : cell_average_at_node(s.xy, i, j); };
   for (int j = 0; j < accel.u.nj(); ++j)
     for (int i = 0; i < accel.u.ni(); ++i) {
       double div = (s.xx(i, j) - s.xx(i - 1, j)) / g.dx + (node_xy(i, j + 1) - node_xy(i, j)) / g.dy;

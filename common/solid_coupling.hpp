@@ -7,23 +7,39 @@
 ///
 ///   chi B + F_sf = (1/rho) div(chi sigma),   chi = 1 - H(phi_s)        (conservative)
 ///
-/// with sigma_xx, sigma_yy at the cells, sigma_xy averaged to the nodes, the r weights
-/// and the hoop term -sigma_tt / r when axisymmetric; or, term by term,
+/// with sigma_xx, sigma_yy at the cells, sigma_xy at the nodes (where the divergence
+/// takes it), the r weights and the hoop term -sigma_tt / r when axisymmetric; or, term
+/// by term,
 ///
 ///   (1/rho) (chi div sigma - delta(phi_s) sigma . grad phi_s)          (split, planar)
 ///
 /// which is eq. 4 + eq. 20. The two agree to the discretization order (tests/test_sls.cpp).
 /// The stress must be defined wherever chi > 0: inside, and extended over the smeared
 /// band outside.
+#include <optional>
+
 #include "boundary.hpp"
 #include "fields.hpp"
 
 namespace fsiv {
 
-/// Cauchy stress at the cell centres: xx, yy, xy, and tt (hoop; 0 when planar).
+/// Cauchy stress at the cell centres: xx, yy, xy, and tt (hoop; 0 when planar), and
+/// sigma_xy at the grid nodes, xy_node, when the back-end computes it there.
+///
+/// Why the nodes: div sigma takes sigma_xy at the nodes. Averaged there from four cells
+/// whose stress comes from central differences (SLS) or from the mesh sampled at the
+/// cell centres (ZFM), the shear force on a velocity that alternates cell by cell is
+/// nearly zero: the force's stencil spans four cells and skips the neighbours. Such a
+/// shear was resisted by the viscosity alone and relaxed like 1/t instead of
+/// exponentially: a Couette layer under a steady wall (32 cells across the layer) still
+/// had max |u| inside 7e-6 at t = 20, with its displacement creeping. Computed at the
+/// nodes from the back-end's own field (SLS: compact differences of the map over the
+/// four cells; ZFM: the recovered stress sampled at the node), the stencil is compact.
+/// Without xy_node the coupling averages the cells (tests build stresses that way).
 struct CellStress {
   explicit CellStress(const Grid& g) : xx(g), yy(g), xy(g), tt(g) {}
   CellField xx, yy, xy, tt;
+  std::optional<NodeField> xy_node;
 };
 
 /// Adds (1/rho) div(chi sigma) to `accel`; `rho` is the cell density.

@@ -148,6 +148,18 @@ CellStress SlsSolid::stress(size_t k) const {
   // 6.6e-4; extending the stress everywhere outside, to 1.6e-3 and its volume change
   // from 5.2e-3 to 7.2e-3; a linear extension, or the hoop stress alone, did not get
   // the droplet through.
+  // sigma_xy at the nodes (solid_coupling.hpp says why), from the same formula with the
+  // gradient of xi differenced compactly over the node's four cells.
+  NodeField& xn = s.xy_node.emplace(grid_);
+  for (int j = 0; j <= grid_.ny; ++j)
+    for (int i = 0; i <= grid_.nx; ++i) {
+      auto ddx = [&](const CellField& f) { return (f(i, j) + f(i, j - 1) - f(i - 1, j) - f(i - 1, j - 1)) / (2 * grid_.dx); };
+      auto ddy = [&](const CellField& f) { return (f(i, j) + f(i - 1, j) - f(i, j - 1) - f(i - 1, j - 1)) / (2 * grid_.dy); };
+      double a11 = 1 - ddx(gx), a12 = -ddy(gx), a21 = -ddx(gy), a22 = 1 - ddy(gy);
+      double det = a11 * a22 - a12 * a21;
+      double f11 = a22 / det, f12 = -a12 / det, f21 = -a21 / det, f22 = a11 / det;
+      xn(i, j) = mu * (f11 * f21 + f12 * f22);
+    }
   const double band = eps_ + 2 * grid_.min_spacing();
   double inside = 1.0;
   for_each_cell(grid_, [&](int i, int j) {
@@ -169,6 +181,13 @@ CellStress SlsSolid::stress(size_t k) const {
     xy(i, j) = e.xy(i, j);
     tt(i, j) = e.tt(i, j);
   }
+  // The nodes of a replaced cell take the average of their four cells' stress.
+  CellField ex = xy;
+  fill_odd_on_axis(ex);
+  for (auto [i, j] : wild)
+    for (int nj = j; nj <= j + 1; ++nj)
+      for (int ni = i; ni <= i + 1; ++ni)
+        xn(ni, nj) = 0.25 * (ex(ni - 1, nj - 1) + ex(ni, nj - 1) + ex(ni - 1, nj) + ex(ni, nj));
   return s;
 }
 

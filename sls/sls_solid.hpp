@@ -33,7 +33,11 @@
 ///
 /// Stress (eq. 5, 6, 19): A^-1 = I - grad xi by central differences, A = (A^-1)^-1,
 ///   sigma = mu_s (A A^T - I);  axisymmetric, the hoop stretch A_tt = r / (r - xi_r)
-///   gives sigma_tt = mu_s (A_tt^2 - 1). Outside (phi_s >= 0), where the map is an
+///   gives sigma_tt = mu_s (A_tt^2 - 1). sigma_xy is computed a second time at the grid
+///   nodes, where div sigma takes it, with grad xi differenced over the node's four
+///   cells (solid_coupling.hpp: averaged from the cells, a shear alternating cell by
+///   cell met no elastic force, and the cavity wall crept; at 101^2 its max |u| inside
+///   at t = 69.6 fell from 7.9e-4 to 2.7e-5). Outside (phi_s >= 0), where the map is an
 ///   extrapolation, a cell stretched further than any inside takes the interior stress
 ///   extended along the normal (see stress()).
 /// Coupling (eq. 4, 10, 20): chi B + F_sf = (1/rho) div(chi sigma), chi = 1 - H(phi_s),

@@ -43,7 +43,7 @@ ZfmSolid::ZfmSolid(const Scene& scene)
   if (split_coupling_ && grid_.axisymmetric())
     throw SceneError(scene.file, 0, "solid.coupling", "the split form is planar only; use \"conservative\"");
   for (const SolidBodySpec& spec : scene.solid_bodies) {
-    Body b{spec, {}, {}, {}, VolumeCorrector(0.02 * h_, VolumeMeasure::nodal), {}, 0, 0, CellField(grid_), CellStress(grid_), {}, {}, 0, 0, 0};
+    Body b{spec, {}, {}, {}, VolumeCorrector(0.02 * h_, VolumeMeasure::nodal), {}, 0, 0, CellField(grid_), CellStress(grid_), {}, {}, {}, 0, 0, 0};
     try {
       b.mesh = mesh_region(*spec.region, grid_, h_, settings_.min_angle);
     } catch (const std::runtime_error& e) {
@@ -192,6 +192,7 @@ void ZfmSolid::update_signed_distance(Body& b) {
   // of a body across a periodic side were split at different points: a sliver between
   // the images read as outside.)
   b.covering.assign(static_cast<size_t>(g.nx) * g.ny, {-1, {0, 0, 0}});
+  b.node_covering.assign(static_cast<size_t>(g.nx + 1) * (g.ny + 1), {-1, {0, 0, 0}});
   for (size_t e = 0; e < m.elements(); ++e) {
     const auto& t = m.tri[e];
     for (const Point2& shift : shifts) {
@@ -207,6 +208,16 @@ void ZfmSolid::update_signed_distance(Body& b) {
           if (std::min({l[0], l[1], l[2]}) < -1e-9) continue;
           b.covering[static_cast<size_t>(j) * g.nx + i] = {static_cast<int>(e), l};
           phi(i, j) = -std::abs(phi(i, j));
+        }
+      int n0 = std::max(0, static_cast<int>(std::ceil((lo.x() - g.x0) / g.dx)));
+      int n1 = std::min(g.nx, static_cast<int>(std::floor((hi.x() - g.x0) / g.dx)));
+      int m0 = std::max(0, static_cast<int>(std::ceil((lo.y() - g.y0) / g.dy)));
+      int m1 = std::min(g.ny, static_cast<int>(std::floor((hi.y() - g.y0) / g.dy)));
+      for (int j = m0; j <= m1; ++j)
+        for (int i = n0; i <= n1; ++i) {
+          auto l = barycentric(m, e, Point2(g.x_node(i), g.y_node(j)) - shift);
+          if (std::min({l[0], l[1], l[2]}) < -1e-9) continue;
+          b.node_covering[static_cast<size_t>(j) * (g.nx + 1) + i] = {static_cast<int>(e), l};
         }
     }
   }
@@ -254,6 +265,20 @@ void ZfmSolid::update_stress(Body& b) {
   const double band = eps_ + 2 * std::max(g.dx, g.dy);
   const int sweeps = static_cast<int>(std::ceil(2 * band / g.min_spacing())) + 2;
   for (CellField* f : comp) tools_.extend(b.phi_s, *f, band, sweeps);
+  CellField xy = s.xy;
+  bc_.fill_ghosts(xy);
+  NodeField& xn = s.xy_node.emplace(g);
+  for (int j = 0; j <= g.ny; ++j)
+    for (int i = 0; i <= g.nx; ++i) {
+      const auto& [e, l] = b.node_covering[static_cast<size_t>(j) * (g.nx + 1) + i];
+      if (e < 0 || !(std::max({b.phi_s(std::max(i - 1, 0), std::max(j - 1, 0)), b.phi_s(std::min(i, g.nx - 1), std::max(j - 1, 0)),
+                               b.phi_s(std::max(i - 1, 0), std::min(j, g.ny - 1)), b.phi_s(std::min(i, g.nx - 1), std::min(j, g.ny - 1))}) < 0)) {
+        xn(i, j) = 0.25 * (xy(i - 1, j - 1) + xy(i, j - 1) + xy(i - 1, j) + xy(i, j));
+        continue;
+      }
+      const auto& t = m.tri[static_cast<size_t>(e)];
+      xn(i, j) = l[0] * b.nodal_stress[t[0]][2] + l[1] * b.nodal_stress[t[1]][2] + l[2] * b.nodal_stress[t[2]][2];
+    }
 }
 
 double ZfmSolid::body_volume(const Body& b) const {

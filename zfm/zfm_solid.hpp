@@ -37,7 +37,12 @@
 ///   ZZ recovery        continuous nodal stress (patch_recovery.hpp);
 ///   transfer           nodal stress to the cell centres by P1 interpolation inside
 ///                      the mesh, extended constantly along the normal over the
-///                      smeared band; then the coupling acceleration (1/rho) div(chi
+///                      smeared band, and sigma_xy likewise to the grid nodes whose
+///                      four cells are inside, where the divergence takes it
+///                      (solid_coupling.hpp says why); the other nodes average their
+///                      four cells. Sampling the nodes on the interface too (the
+///                      recovered boundary values) left the steady Couette layer
+///                      fluctuating at 1e-4 inside instead of settling; then the coupling acceleration (1/rho) div(chi
 ///                      sigma) of common/solid_coupling.hpp, the same kernel as SLS,
 ///                      with chi = 1 - H(phi_s) from the mesh's signed distance.
 /// phi_s is the distance to the mesh's interface edges (boundary edges not on a domain
@@ -127,6 +132,8 @@ class ZfmSolid final : public SolidModel {
     /// Per cell (row by row), the element holding its centre and the barycentric
     /// coordinates there; element -1 outside the mesh.
     std::vector<std::pair<int, std::array<double, 3>>> covering;
+    /// The same per grid node ((nx + 1) (ny + 1), row by row), where sigma_xy is sampled.
+    std::vector<std::pair<int, std::array<double, 3>>> node_covering;
     double last_correction = 0, last_volume_error = 0;
     int remeshes = 0;
     /// the smallest density under the coupling force at the last add_coupling_force
