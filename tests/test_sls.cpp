@@ -104,7 +104,7 @@ TEST_CASE("SLS rigid rotation: no stress, no area drift at 128 cells", "[sls][lo
   CHECK(std::fabs(fine.final_drift) <= 1e-3);
 }
 
-TEST_CASE("SLS elastic wall in the cavity: the paper's steady state (does not hold yet)", "[sls][long]") {
+TEST_CASE("SLS elastic wall in the cavity: the paper's steady state (its volume change does not hold yet)", "[sls][long]") {
   Scene sc = test::scene("cavity_elastic_wall");
   Simulation sim(sc, make_solid(sc));
   while (sim.time() < sc.t_end - 1e-12) sim.step(sim.next_dt());
