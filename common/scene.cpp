@@ -414,6 +414,9 @@ Scene read(const toml::table& root, const std::string& file) {
   sc.zfm.remesh = solid.boolean("remesh", true);
   sc.zfm.remesh_quality = solid.number("remesh_quality", 0.3);
   if (!(sc.zfm.remesh_quality > 0 && sc.zfm.remesh_quality < 1)) solid.fail("remesh_quality", "must be in (0, 1)");
+  sc.zfm.fold_stretch = solid.number("fold_stretch", 20.0);
+  if (!(sc.zfm.fold_stretch == 0 || (sc.zfm.fold_stretch > 1 && sc.zfm.fold_stretch < 100)))
+    solid.fail("fold_stretch", "must be 0 (off) or in (1, 100): 100 stops the run (a torn solid)");
   sc.zfm.velocity_extension = solid.choice("velocity_extension", {"interface", "core"}, "interface");
   for (Section& b : solid.table_array("bodies", sc.solid_backend != "none")) {
     SolidBodySpec body;

@@ -112,6 +112,10 @@ struct Scene {
     bool volume_correction = true;  ///< minimize ||det A - 1||_2 after each advance
     bool remesh = true;             ///< re-mesh when quality falls below remesh_quality
     double remesh_quality = 0.3;    ///< 4 sqrt(3) area / sum of squared edges (1: equilateral)
+    /// After a re-mesh, the reference positions of the nodes of an element inverted or
+    /// stretched more than this against its transferred reference (the old mesh folded) are
+    /// smoothed (smooth_folded_reference, mesh_generation.hpp); 0: never
+    double fold_stretch = 20.0;
     /// Where the boundary nodes' velocity is extrapolated from (linearly along the normal):
     /// "interface", the cells inside the solid (phi_s < 0), or "core", the cells where
     /// chi = 1 (phi_s < -eps), past the smeared mixture zone; zfm_solid.hpp has the

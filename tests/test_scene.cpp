@@ -98,6 +98,7 @@ TEST_CASE("Overrides set any key, and bad overrides are named", "[scene]") {
   CHECK(std::regex_search(error_of(base_scene, {"grid.nz=2"}), std::regex(R"(grid\.nz: unknown key)")));
   CHECK(std::regex_search(error_of(base_scene, {"gridnx"}), std::regex(R"(key=value)")));
   CHECK(std::regex_search(error_of(base_scene, {"solid.backend=fem"}), std::regex(R"(valid: none, sls, zfm)")));
+  CHECK(std::regex_search(error_of(base_scene, {"solid.fold_stretch=0.5"}), std::regex(R"(solid\.fold_stretch: must be 0 \(off\) or in \(1, 100\))")));
 }
 
 TEST_CASE("Stokes without a step size is refused with the reason", "[scene]") {

@@ -250,7 +250,7 @@ TEST_CASE("The droplet case without the sphere builds no solid", "[stability]") 
   CHECK(r.phase_s[static_cast<int>(Phase::interfaces)] > 0.0);
 }
 
-TEST_CASE("The droplet case, coarse: both back-ends complete and agree (does not hold yet)", "[stability][long]") {
+TEST_CASE("The droplet case, coarse: both back-ends complete and agree (the curves do not hold yet)", "[stability][long]") {
   // dx = 1.6 um (50 x 125), eps = 3.2 um, to t = 70 us: the coarse acceptance.
   struct Curve {
     std::vector<double> t, umax;

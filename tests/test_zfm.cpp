@@ -7,6 +7,7 @@
 
 #include "mesh_generation.hpp"
 #include "patch_recovery.hpp"
+#include "solid_coupling.hpp"
 #include "solid_factory.hpp"
 #include "test_support.hpp"
 #include "volume_correction.hpp"
@@ -123,6 +124,50 @@ TEST_CASE("ZFM re-mesh: a crease the deformation made is cut off, a corner the s
   lock[7] = lock[9] = true;
   cut_creases(held, held_reference, lock, M_PI / 4, 0.1);
   CHECK(held.size() == 32);
+}
+
+TEST_CASE("ZFM re-mesh: a folded transferred reference is smoothed until no element is stretched past the limit", "[zfm]") {
+  const Loop square{{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  TriangleMesh m = mesh_loops({square}, [](const Point2&) { return true; }, 0.1, 20);
+  std::vector<std::array<bool, 2>> fixed(m.nodes(), {false, false});
+  for (size_t n = 0; n < m.nodes(); ++n)
+    if (std::min({m.x[n].x(), m.x[n].y(), 1 - m.x[n].x(), 1 - m.x[n].y()}) < 1e-12) fixed[n] = {true, true};
+  struct Fold {
+    double stretch = 1;
+    int inverted = 0;
+  };
+  auto measure = [&] {
+    Fold f;
+    for (size_t e = 0; e < m.elements(); ++e) {
+      ElementStrain st = element_strain(m, e, false);
+      const Eigen::Matrix2d B = st.A * st.A.transpose();
+      f.stretch = std::max(f.stretch, principal_stretch(B(0, 0), B(0, 1), B(1, 1)));
+      f.inverted += st.A(0, 0) * st.A(1, 1) - st.A(0, 1) * st.A(1, 0) <= 0;
+    }
+    return f;
+  };
+  CHECK(smooth_folded_reference(m, fixed, false, 3.0, 50) == 0);  // nothing folded: nothing moves
+  // A fold: the node nearest the centre was given a reference point 0.38 away (3.8
+  // elements), as a transfer across a folded old mesh does: its elements are inverted
+  // or stretched against their reference.
+  size_t c = 0;
+  for (size_t n = 0; n < m.nodes(); ++n)
+    if ((m.x[n] - Point2(0.5, 0.5)).norm() < (m.x[c] - Point2(0.5, 0.5)).norm()) c = n;
+  m.X[c] += Point2(0.35, 0.15);
+  const std::vector<Point2> before = m.X;
+  const Fold folded = measure();
+  const int moves = smooth_folded_reference(m, fixed, false, 3.0, 50);
+  const Fold after = measure();
+  std::printf("folded reference: %d elements inverted, max stretch %.2f -> %d, %.2f after %d node moves\n", folded.inverted,
+              folded.stretch, after.inverted, after.stretch, moves);
+  CHECK(folded.inverted > 0);
+  CHECK(moves > 0);
+  CHECK(after.inverted == 0);
+  CHECK(after.stretch <= 3.0);
+  for (size_t n = 0; n < m.nodes(); ++n) {
+    if (fixed[n][0]) CHECK(m.X[n] == before[n]);                          // held nodes stay
+    if ((m.x[n] - m.x[c]).norm() > 0.4) CHECK((m.X[n] - before[n]).norm() == 0.0);  // far nodes stay
+  }
 }
 
 TEST_CASE("ZZ recovery: exact for a linear field, one order above the element values for a quadratic", "[zfm]") {

@@ -7,6 +7,7 @@
 #include <CGAL/Delaunay_mesher_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -14,6 +15,7 @@
 
 #include "boundary.hpp"
 #include "contour.hpp"
+#include "solid_coupling.hpp"
 
 namespace fsiv {
 namespace {
@@ -247,6 +249,45 @@ TriangleMesh mesh_region(const Shape& region, const Grid& grid, double h, double
   if (m.elements() == 0) throw std::runtime_error("ZFM: meshing " + region.describe() + " gave no triangle");
   mark_sides(m, grid);
   return m;
+}
+
+int smooth_folded_reference(TriangleMesh& m, const std::vector<std::array<bool, 2>>& fixed, bool axisymmetric,
+                            double limit, int max_passes) {
+  const std::vector<std::vector<int>> around = node_elements(m);
+  auto folded = [&](size_t e) {
+    ElementStrain st = element_strain(m, e, axisymmetric);
+    const Eigen::Matrix2d B = st.A * st.A.transpose();
+    return !(st.A.determinant() > 0) || !(principal_stretch(B(0, 0), B(0, 1), B(1, 1), st.hoop * st.hoop) <= limit);
+  };
+  int moves = 0;
+  for (int pass = 0; pass < max_passes; ++pass) {
+    std::vector<char> marked(m.nodes(), 0);
+    bool any = false;
+    for (size_t e = 0; e < m.elements(); ++e)
+      if (folded(e)) {
+        any = true;
+        for (int k : m.tri[e]) marked[static_cast<size_t>(k)] = 1;
+      }
+    if (!any) break;
+    std::vector<Point2> X = m.X;
+    for (size_t n = 0; n < m.nodes(); ++n) {
+      if (!marked[n]) continue;
+      Point2 sum(0, 0);
+      int count = 0;
+      for (int e : around[n])
+        for (int k : m.tri[static_cast<size_t>(e)])
+          if (static_cast<size_t>(k) != n) {
+            sum += m.X[static_cast<size_t>(k)];
+            ++count;
+          }
+      if (count == 0) continue;
+      for (int c = 0; c < 2; ++c)
+        if (!fixed[n][c]) X[n][c] = sum[c] / count;
+      ++moves;
+    }
+    m.X = std::move(X);
+  }
+  return moves;
 }
 
 }  // namespace fsiv

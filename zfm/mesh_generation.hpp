@@ -11,6 +11,7 @@
 /// about h between locked points (corners, where the boundary leaves a domain side).
 /// Shapes with holes and several pieces come out as several loops; triangles are kept
 /// when their centroid is inside the shape, so holes stay empty.
+#include <array>
 #include <functional>
 #include <vector>
 
@@ -43,6 +44,20 @@ Loop clean_loop(const Loop& loop, const std::vector<bool>& locked, double min_ed
 /// can resolve; the volume correction restores the little volume cut off. Locked points
 /// (on a domain side) stay. The three vectors keep one entry per point.
 void cut_creases(Loop& loop, Loop& reference, std::vector<bool>& locked, double max_sharpening, double h);
+
+/// After a re-mesh: where the old mesh had folded (the droplet's sphere, its pole pressed
+/// by the jet), the reference positions transferred to the new nodes come from parts of
+/// the resting shape that were far apart, and a new element of good shape can be
+/// inverted, or stretched a hundredfold, against them. Each free coordinate of the nodes
+/// of an element inverted or stretched more than `limit` against its reference
+/// (principal stretch of A, the hoop one included) takes the mean of the reference
+/// positions of the other nodes of the node's elements; passes repeat, at most
+/// `max_passes`, until no element is inverted or exceeds `limit`. The material there
+/// forgets the part of its deformation the fold made unresolvable, as a plastic flow
+/// would. `fixed` holds coordinates (walls). Returns the number of node moves (0: nothing
+/// was folded).
+int smooth_folded_reference(TriangleMesh& m, const std::vector<std::array<bool, 2>>& fixed, bool axisymmetric,
+                            double limit, int max_passes);
 
 /// Triangulates the loops; keeps the triangles whose centroid satisfies `inside`.
 /// x = X = the node positions; `side` is left empty (mark_sides fills it).

@@ -1,5 +1,6 @@
 #include "zfm_solid.hpp"
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -379,7 +380,15 @@ void ZfmSolid::maintain_quality(Body& b, double t) {
                              std::to_string(q) + (q <= 0 ? " (inverted)" : "") + " at t = " + std::to_string(t) +
                              ", below solid.remesh_quality = " + std::to_string(settings_.remesh_quality) +
                              ", and solid.remesh = false");
+  const double volume_before = body_volume(b);
   remesh(b);
+  // The boundary is cleaned before CGAL meshes it (clean_loop, cut_creases): a fold's arc
+  // is cut out. Cutting more than a sliver is a tear, not a clean-up (the droplet's sphere
+  // lost 31 % of its volume so at one re-mesh with solid.remesh_quality = 0.4): stop.
+  if (double lost = 1.0 - body_volume(b) / volume_before; !(std::fabs(lost) <= max_remesh_volume_change))
+    throw std::runtime_error("ZFM: re-meshing body '" + b.spec.name + "' at t = " + std::to_string(t) + " changed its volume by " +
+                             std::to_string(-100.0 * lost) + " % (the cleaned boundary cut off a fold larger than " +
+                             std::to_string(100.0 * max_remesh_volume_change) + " %)");
   // The new nodes' reference positions are interpolated from the old mesh, so the new
   // elements' reference volumes miss their current ones (by 7e-3 in the L2 norm of
   // det A - 1 at the 51^2 cavity's re-mesh). Left to the volume correction, that gap was
@@ -387,7 +396,15 @@ void ZfmSolid::maintain_quality(Body& b, double t) {
   // max |u| inside the wall fourfold. The same correction is applied to the reference
   // positions instead, with the current ones as its target: a re-mesh moves no node, and
   // the kick is 2.5-fold (what is left comes from the re-meshed stress).
-  {
+  // Where the old mesh had folded, the transferred reference is smoothed first
+  // (solid.fold_stretch, smooth_folded_reference); the correction can stretch a smoothed
+  // patch again, so the two alternate, at most three rounds.
+  for (int round = 0; round < 3; ++round) {
+    int moves = settings_.fold_stretch > 0 ? smooth_folded_reference(b.mesh, held_coordinates(b.mesh), grid_.axisymmetric(),
+                                                                     settings_.fold_stretch, max_fold_passes)
+                                           : 0;
+    b.reference_smoothed += moves;
+    if (round > 0 && moves == 0) break;
     TriangleMesh swapped = b.mesh;
     std::swap(swapped.x, swapped.X);
     VolumeCorrector(0.1 * h_, VolumeMeasure::nodal)
@@ -402,12 +419,18 @@ void ZfmSolid::maintain_quality(Body& b, double t) {
     ElementStrain st = element_strain(b.mesh, e, grid_.axisymmetric());
     const Eigen::Matrix2d B = st.A * st.A.transpose();
     double lambda = principal_stretch(B(0, 0), B(0, 1), B(1, 1), st.hoop * st.hoop);
+    if (!(st.A.determinant() > 0))
+      throw std::runtime_error("ZFM: after re-meshing body '" + b.spec.name + "' at t = " + std::to_string(t) +
+                               ", element " + std::to_string(e) +
+                               " is inverted against its transferred reference shape (the old mesh was folded there; quality " +
+                               std::to_string(q) + " before)");
     if (!(lambda < max_remesh_stretch))
       throw std::runtime_error("ZFM: after re-meshing body '" + b.spec.name + "' at t = " + std::to_string(t) +
                                ", element " + std::to_string(e) + " has " +
                                (std::isfinite(lambda) ? "a stretch of " + std::to_string(lambda) : std::string("no area")) +
                                " against its transferred reference shape (the old mesh was crushed there; quality " +
-                               std::to_string(q) + " before)");
+                               std::to_string(q) + " before" +
+                               (settings_.fold_stretch > 0 ? ", after smoothing the folded reference" : "") + ")");
   }
   set_topology(b);
   ++b.remeshes;
@@ -506,7 +529,7 @@ SolidDiagnostics ZfmSolid::diagnostics(bool with_interface) const {
   SolidDiagnostics d;
   d.max_velocity_inside = max_velocity_inside_;
   double v0 = 0, q = std::numeric_limits<double>::infinity(), correction = 0, error = 0;
-  int remeshes = 0;
+  int remeshes = 0, smoothed = 0;
   for (const Body& b : bodies_) {
     d.volume += body_volume(b);
     v0 += b.volume0;
@@ -528,17 +551,18 @@ SolidDiagnostics ZfmSolid::diagnostics(bool with_interface) const {
     correction = std::max(correction, b.last_correction);
     error = std::max(error, b.last_volume_error);
     remeshes += b.remeshes;
+    smoothed += b.reference_smoothed;
     if (!with_interface) continue;
     auto lines = zero_contours(grid_, b.phi_s);
     d.interface.insert(d.interface.end(), lines.begin(), lines.end());
   }
   d.volume_change = v0 > 0 ? (d.volume - v0) / v0 : 0.0;
-  d.extra = {q, correction, error, static_cast<double>(remeshes)};
+  d.extra = {q, correction, error, static_cast<double>(remeshes), static_cast<double>(smoothed)};
   return d;
 }
 
 std::vector<std::string> ZfmSolid::extra_diagnostic_names() const {
-  return {"min_quality", "volume_correction", "volume_error", "remeshes"};
+  return {"min_quality", "volume_correction", "volume_error", "remeshes", "reference_smoothed"};
 }
 
 void ZfmSolid::set_displacement(size_t k, const std::function<std::array<double, 2>(double, double)>& d) {

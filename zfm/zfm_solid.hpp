@@ -27,11 +27,15 @@
 ///   quality            min element quality; below solid.remesh_quality (or an inverted
 ///                      element) the current shape is re-meshed (its boundary's creases,
 ///                      corners turned over 45 degrees sharper than at rest, cut off:
-///                      cut_creases) and X transferred by linear interpolation, then
-///                      corrected so that each node patch's reference volume equals its
-///                      current one (the volume correction with x and X swapped: the
-///                      re-mesh moves no node), or, with solid.remesh = false, the run
-///                      stops naming the element, the time and the quality;
+///                      cut_creases) and X transferred by linear interpolation, smoothed
+///                      where the old mesh had folded (solid.fold_stretch,
+///                      smooth_folded_reference), then corrected so that each node
+///                      patch's reference volume equals its current one (the volume
+///                      correction with x and X swapped: the re-mesh moves no node); a
+///                      re-mesh that changes the volume by over 1 %, or leaves an element
+///                      inverted or stretched 100-fold against its reference, stops the
+///                      run; with solid.remesh = false, the run stops naming the element,
+///                      the time and the quality;
 ///   FE stress          per element A = dx/dX, sigma = mu_s (A A^T - I), hoop
 ///                      mu_s ((r/R)^2 - 1) when axisymmetric (eq. 5, 6);
 ///   ZZ recovery        continuous nodal stress (patch_recovery.hpp);
@@ -136,6 +140,7 @@ class ZfmSolid final : public SolidModel {
     std::vector<std::pair<int, std::array<double, 3>>> node_covering;
     double last_correction = 0, last_volume_error = 0;
     int remeshes = 0;
+    int reference_smoothed = 0;  ///< node moves of smooth_folded_reference, summed
     /// the smallest density under the coupling force at the last add_coupling_force
     /// (min_density_in_solid), for the elastic term of eq. (29) (elastic_dt)
     mutable double rho_seen = 1.0;
@@ -147,6 +152,10 @@ class ZfmSolid final : public SolidModel {
   /// A re-meshed element stretched further than this from its transferred reference
   /// shape stops the run (a continuum is not stretched a hundredfold).
   static constexpr double max_remesh_stretch = 100.0;
+  /// The largest relative volume change a re-mesh may make (the cleaned boundary).
+  static constexpr double max_remesh_volume_change = 0.01;
+  /// smooth_folded_reference's passes at most, per round
+  static constexpr int max_fold_passes = 50;
   /// A boundary corner that turns this much (radians, 45 degrees) sharper than at rest is
   /// cut off before re-meshing (cut_creases).
   static constexpr double max_crease_sharpening = M_PI / 4;
