@@ -7,13 +7,9 @@
 
 namespace fsiv {
 
-namespace {
-
 double cell_average_at_node(const CellField& f, int i, int j) {
   return 0.25 * (f(i - 1, j - 1) + f(i, j - 1) + f(i - 1, j) + f(i, j));
 }
-
-}  // namespace
 
 void add_conservative_coupling(const Grid& g, const BoundaryConditions& bc, CellStress s, const CellField& phi,
                                double eps, const CellField& rho, VelocityField& accel) {

@@ -42,6 +42,9 @@ struct CellStress {
   std::optional<NodeField> xy_node;
 };
 
+/// The mean of the four cells around grid node (i, j) (ghosts read at the sides).
+double cell_average_at_node(const CellField& f, int i, int j);
+
 /// Adds (1/rho) div(chi sigma) to `accel`; `rho` is the cell density.
 void add_conservative_coupling(const Grid& grid, const BoundaryConditions& bc, CellStress stress, const CellField& phi_s,
                                double eps, const CellField& rho, VelocityField& accel);

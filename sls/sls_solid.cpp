@@ -187,7 +187,7 @@ CellStress SlsSolid::stress(size_t k) const {
   for (auto [i, j] : wild)
     for (int nj = j; nj <= j + 1; ++nj)
       for (int ni = i; ni <= i + 1; ++ni)
-        xn(ni, nj) = 0.25 * (ex(ni - 1, nj - 1) + ex(ni, nj - 1) + ex(ni - 1, nj) + ex(ni, nj));
+        xn(ni, nj) = cell_average_at_node(ex, ni, nj);
   return s;
 }
 

@@ -255,30 +255,32 @@ void ZfmSolid::update_stress(Body& b) {
   CellStress& s = b.cell_stress;
   for (CellField* f : {&s.xx, &s.yy, &s.xy, &s.tt}) f->fill(0.0);
   std::array<CellField*, 4> comp{&s.xx, &s.yy, &s.xy, &s.tt};
+  // Component c of the recovered stress at barycentric l of element e (P1).
+  auto sample = [&](int e, const std::array<double, 3>& l, int c) {
+    const auto& t = m.tri[static_cast<size_t>(e)];
+    return l[0] * b.nodal_stress[t[0]][c] + l[1] * b.nodal_stress[t[1]][c] + l[2] * b.nodal_stress[t[2]][c];
+  };
   for (int j = 0; j < g.ny; ++j)
     for (int i = 0; i < g.nx; ++i) {
       const auto& [e, l] = b.covering[static_cast<size_t>(j) * g.nx + i];
       if (e < 0) continue;
-      const auto& t = m.tri[static_cast<size_t>(e)];
-      for (int c = 0; c < 4; ++c)
-        (*comp[c])(i, j) = l[0] * b.nodal_stress[t[0]][c] + l[1] * b.nodal_stress[t[1]][c] + l[2] * b.nodal_stress[t[2]][c];
+      for (int c = 0; c < 4; ++c) (*comp[c])(i, j) = sample(e, l, c);
     }
   const double band = eps_ + 2 * std::max(g.dx, g.dy);
   const int sweeps = static_cast<int>(std::ceil(2 * band / g.min_spacing())) + 2;
   for (CellField* f : comp) tools_.extend(b.phi_s, *f, band, sweeps);
   CellField xy = s.xy;
   bc_.fill_ghosts(xy);
+  // The node's four cells (clamped at the domain's sides) all inside the solid.
+  auto cells_inside = [&](int i, int j) {
+    const int i0 = std::max(i - 1, 0), i1 = std::min(i, g.nx - 1), j0 = std::max(j - 1, 0), j1 = std::min(j, g.ny - 1);
+    return std::max({b.phi_s(i0, j0), b.phi_s(i1, j0), b.phi_s(i0, j1), b.phi_s(i1, j1)}) < 0;
+  };
   NodeField& xn = s.xy_node.emplace(g);
   for (int j = 0; j <= g.ny; ++j)
     for (int i = 0; i <= g.nx; ++i) {
       const auto& [e, l] = b.node_covering[static_cast<size_t>(j) * (g.nx + 1) + i];
-      if (e < 0 || !(std::max({b.phi_s(std::max(i - 1, 0), std::max(j - 1, 0)), b.phi_s(std::min(i, g.nx - 1), std::max(j - 1, 0)),
-                               b.phi_s(std::max(i - 1, 0), std::min(j, g.ny - 1)), b.phi_s(std::min(i, g.nx - 1), std::min(j, g.ny - 1))}) < 0)) {
-        xn(i, j) = 0.25 * (xy(i - 1, j - 1) + xy(i, j - 1) + xy(i - 1, j) + xy(i, j));
-        continue;
-      }
-      const auto& t = m.tri[static_cast<size_t>(e)];
-      xn(i, j) = l[0] * b.nodal_stress[t[0]][2] + l[1] * b.nodal_stress[t[1]][2] + l[2] * b.nodal_stress[t[2]][2];
+      xn(i, j) = e >= 0 && cells_inside(i, j) ? sample(e, l, 2) : cell_average_at_node(xy, i, j);
     }
 }
 
