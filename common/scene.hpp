@@ -49,6 +49,10 @@ struct SolidBodySpec {
   double density = 1.0;
   int reference_refinement = 4; ///< SLS: phi0_s spacing = fluid spacing / this
   int band_cells = 20;          ///< SLS: extension band outside the solid, in cells
+  /// SLS: the map is extended from the cells with phi_s < this * dx, so the first cells
+  /// outside keep their advected map (0: from the interface, the paper's rule;
+  /// sls_solid.hpp has the measurements)
+  double tracked_outside = 0.7;
 };
 
 /// A centreline profile from published data to compare against at the end of a run.

@@ -230,8 +230,12 @@ void SlsSolid::advance(const FluidState& state, double dt) {
     };
     tools_.advect(b.xi_x, velocity_at, state.t, dt, &ue, radial);
     tools_.advect(b.xi_y, velocity_at, state.t, dt, &ve, axial);
-    tools_.extend(b.phi_s, b.xi_x, band, sweeps, true, radial);  // linear: the map's gradient is the strain
-    tools_.extend(b.phi_s, b.xi_y, band, sweeps, true, axial);
+    // The map is extended from phi_s < tracked_outside (sls_solid.hpp): the first cells
+    // outside keep their advected map, so the zero contour lies between tracked values.
+    CellField from = b.phi_s;
+    for_each_cell(grid_, [&](int i, int j) { from(i, j) -= b.spec.tracked_outside * grid_.min_spacing(); });
+    tools_.extend(from, b.xi_x, band, sweeps, true, radial);  // linear: the map's gradient is the strain
+    tools_.extend(from, b.xi_y, band, sweeps, true, axial);
     // Beyond the band the map is not used: reset it there (X = x), instead of letting the
     // fluid's circulation wind it up without bound (the elastic-wall cavity's vortex took
     // it to non-finite values by t = 16.7).

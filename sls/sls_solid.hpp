@@ -21,15 +21,39 @@
 /// into the solid; a constant extension of the velocity shears the band against the
 /// solid within each step, and the error reached the solid the same way (a disk in
 /// rigid rotation, 64^2: max |sigma| / mu_s 0.066 with it, 0.028 without). So the fluid's
-/// circulation outside does not distort the map near the interface. A cell whose phi_s
-/// crosses 0 outward has its tracked map replaced by the extrapolation, a small jump
-/// that kicks the fluid (the 101^2 cavity: max |du/dt| up to 0.11 at such steps against
-/// 2e-4 between them). Extending from phi_s < eps + dx instead, so that every cell the
-/// coupling weighs keeps its tracked map, removed the kicks but let that layer's map
-/// drift (the soft disk in a decaying vortex kept 36 % of its peak elastic energy, 0.4 %
-/// with this); blending the two kept kicks of 0.03. Beyond the band the
-/// map is reset to the identity (xi = 0):
-/// it is never used there, and tracked it winds up without bound in a vortex.
+/// circulation outside does not distort the map near the interface.
+///
+/// The velocity is extended from phi_s < 0, the map from phi_s < tracked_outside
+/// (a body key, default 0.7 dx): the first cells outside keep their advected map, moved
+/// with the extended velocity, so the zero contour of phi0_s(X) lies between tracked
+/// values. Extended from phi_s < 0 (the paper's rule, tracked_outside = 0), a cell that
+/// the interface passes has its map swapped between tracked and extrapolated: a jump
+/// that kicks the fluid and ratchets the interface where it crosses a row of cell
+/// centres. Measured (SLS, this rule against the paper's):
+///   101^2 cavity: volume change +0.089 % (+0.124 %); max |u| inside 3.3e-6 at t = 69.6
+///     (2.7e-5) and at most 3.0e-5 after t = 40 (4.9e-4 in kicks);
+///   rigid rotation, one turn, 128^2: max |sigma| / mu_s 3.6e-3 (6.1e-3), area drift
+///     1.2e-4 (2.4e-4);
+///   soft disk in shear, 64 x 32: completes, stretched past 3 (blew up at t = 2.02);
+///   steady shear layer: relaxes with a slower tail (max |u| inside 2.2e-9 at t = 8,
+///     1.6e-12);
+///   the droplet's sphere (coarse): drifts further (-0.18 % by t = 40 us, -0.08 %) and
+///     blows up at the pinch-off (t = 59.8 us; 0.6 and 1 dx as well), so that scene
+///     keeps the paper's rule.
+/// 0.5 dx did as well on the cavity, but a face-aligned interface puts cells exactly
+/// there (the steady shear layer flickered at 5e-5); 0.25 dx kept the kicks; 1 and
+/// 1.5 dx gave the same as 0.7 at 51^2. Extending from eps + dx, every cell the coupling
+/// weighs, let that layer's map drift (the soft disk in a decaying vortex kept 36 % of
+/// its peak elastic energy). Extending the velocity from the same 0.7 dx let the fluid
+/// shear the tracked cells (51^2 cavity: max |u| inside 1.7e-3). Resetting a tracked
+/// cell to the extrapolation once it strays more than 0.1 or 0.2 dx from it brought the
+/// droplet through but blew the soft disk up (t = 1.85, 2.63). Blending the map's
+/// velocity from the fluid's at phi_s = 0 to the extension's at 0.7 or 1.5 dx halved the
+/// 51^2 cavity's volume change but brought kicks back (max |u| inside 5.1e-4 and 2.1e-4
+/// after t = 40). Re-initializing phi_s with the subcell fix took the 101^2 volume change
+/// to +0.085 % but raised the rotating disk's stress by a fifth.
+/// Beyond the band the map is reset to the identity (xi = 0): it is never used there,
+/// and tracked it winds up without bound in a vortex.
 ///
 /// Stress (eq. 5, 6, 19): A^-1 = I - grad xi by central differences, A = (A^-1)^-1,
 ///   sigma = mu_s (A A^T - I);  axisymmetric, the hoop stretch A_tt = r / (r - xi_r)

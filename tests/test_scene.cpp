@@ -99,6 +99,12 @@ TEST_CASE("Overrides set any key, and bad overrides are named", "[scene]") {
   CHECK(std::regex_search(error_of(base_scene, {"gridnx"}), std::regex(R"(key=value)")));
   CHECK(std::regex_search(error_of(base_scene, {"solid.backend=fem"}), std::regex(R"(valid: none, sls, zfm)")));
   CHECK(std::regex_search(error_of(base_scene, {"solid.fold_stretch=0.5"}), std::regex(R"(solid\.fold_stretch: must be 0 \(off\) or in \(1, 100\))")));
+  const std::string with_body = base_scene + "[solid]\nbackend = \"sls\"\n[[solid.bodies]]\n"
+                                             "region = { type = \"disk\", center = [0.5, 0.5], radius = 0.2 }\n"
+                                             "shear_modulus = 1.0\n";
+  CHECK(error_of(with_body, {"solid.bodies.0.tracked_outside=0"}).empty());
+  CHECK(std::regex_search(error_of(with_body, {"solid.bodies.0.tracked_outside=-0.5"}),
+                          std::regex(R"(solid\.bodies\.0\.tracked_outside: must be in \[0, band_cells / 2\])")));
 }
 
 TEST_CASE("Stokes without a step size is refused with the reason", "[scene]") {
