@@ -10,6 +10,21 @@
 
 namespace fsiv {
 
+namespace {
+
+struct PlaneStress {
+  double xx, yy, xy;
+};
+
+/// sigma = mu_s (A A^T - I) in the plane, from A^-1 = [[a11, a12], [a21, a22]] (eq. 5, 6).
+PlaneStress neo_hookean(double a11, double a12, double a21, double a22, double mu) {
+  double det = a11 * a22 - a12 * a21;
+  double f11 = a22 / det, f12 = -a12 / det, f21 = -a21 / det, f22 = a11 / det;  // A = (A^-1)^-1
+  return {mu * (f11 * f11 + f12 * f12 - 1), mu * (f21 * f21 + f22 * f22 - 1), mu * (f11 * f21 + f12 * f22)};
+}
+
+}  // namespace
+
 SlsSolid::SlsSolid(const Scene& scene)
     : grid_(scene.grid), bc_(scene.grid, scene.boundary), tools_(grid_, bc_), eps_(scene.interface_half_width),
       split_coupling_(scene.solid_coupling == "split") {
@@ -127,11 +142,10 @@ CellStress SlsSolid::stress(size_t k) const {
     // A^-1 = dX/dx = I - grad xi (eq. 19)
     double a11 = 1 - (gx(i + 1, j) - gx(i - 1, j)) / (2 * grid_.dx), a12 = -(gx(i, j + 1) - gx(i, j - 1)) / (2 * grid_.dy);
     double a21 = -(gy(i + 1, j) - gy(i - 1, j)) / (2 * grid_.dx), a22 = 1 - (gy(i, j + 1) - gy(i, j - 1)) / (2 * grid_.dy);
-    double det = a11 * a22 - a12 * a21;
-    double f11 = a22 / det, f12 = -a12 / det, f21 = -a21 / det, f22 = a11 / det;  // A = (A^-1)^-1
-    xx(i, j) = mu * (f11 * f11 + f12 * f12 - 1);
-    yy(i, j) = mu * (f21 * f21 + f22 * f22 - 1);
-    xy(i, j) = mu * (f11 * f21 + f12 * f22);
+    PlaneStress p = neo_hookean(a11, a12, a21, a22, mu);
+    xx(i, j) = p.xx;
+    yy(i, j) = p.yy;
+    xy(i, j) = p.xy;
     if (grid_.axisymmetric()) {
       double r = grid_.x_cell(i), hoop = r / (r - gx(i, j));
       tt(i, j) = mu * (hoop * hoop - 1);
@@ -156,9 +170,7 @@ CellStress SlsSolid::stress(size_t k) const {
       auto ddx = [&](const CellField& f) { return (f(i, j) + f(i, j - 1) - f(i - 1, j) - f(i - 1, j - 1)) / (2 * grid_.dx); };
       auto ddy = [&](const CellField& f) { return (f(i, j) + f(i - 1, j) - f(i, j - 1) - f(i - 1, j - 1)) / (2 * grid_.dy); };
       double a11 = 1 - ddx(gx), a12 = -ddy(gx), a21 = -ddx(gy), a22 = 1 - ddy(gy);
-      double det = a11 * a22 - a12 * a21;
-      double f11 = a22 / det, f12 = -a12 / det, f21 = -a21 / det, f22 = a11 / det;
-      xn(i, j) = mu * (f11 * f21 + f12 * f22);
+      xn(i, j) = neo_hookean(a11, a12, a21, a22, mu).xy;
     }
   const double band = eps_ + 2 * grid_.min_spacing();
   double inside = 1.0;
