@@ -15,7 +15,6 @@
 
 #include "boundary.hpp"
 #include "contour.hpp"
-#include "solid_coupling.hpp"
 
 namespace fsiv {
 namespace {
@@ -256,8 +255,7 @@ int smooth_folded_reference(TriangleMesh& m, const std::vector<std::array<bool, 
   const std::vector<std::vector<int>> around = node_elements(m);
   auto folded = [&](size_t e) {
     ElementStrain st = element_strain(m, e, axisymmetric);
-    const Eigen::Matrix2d B = st.A * st.A.transpose();
-    return !(st.A.determinant() > 0) || !(principal_stretch(B(0, 0), B(0, 1), B(1, 1), st.hoop * st.hoop) <= limit);
+    return !(st.A.determinant() > 0) || !(largest_stretch(st) <= limit);
   };
   int moves = 0;
   for (int pass = 0; pass < max_passes; ++pass) {

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <algorithm>
 
+#include "solid_coupling.hpp"
+
 namespace fsiv {
 
 ElementGeometry element_geometry(const TriangleMesh& m, size_t e, bool axisymmetric) {
@@ -30,6 +32,11 @@ ElementStrain element_strain(const TriangleMesh& m, size_t e, bool axisymmetric)
     s.hoop = g.rbar / g.rbar0;
   }
   return s;
+}
+
+double largest_stretch(const ElementStrain& s) {
+  const Eigen::Matrix2d B = s.A * s.A.transpose();
+  return principal_stretch(B(0, 0), B(0, 1), B(1, 1), s.hoop * s.hoop);
 }
 
 double element_quality(const TriangleMesh& m, size_t e) {

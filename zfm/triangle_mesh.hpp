@@ -47,6 +47,9 @@ struct ElementStrain {
   double hoop;
 };
 ElementStrain element_strain(const TriangleMesh& m, size_t e, bool axisymmetric);
+/// The largest principal stretch of A, the hoop stretch among them (sqrt of the largest
+/// eigenvalue of A A^T).
+double largest_stretch(const ElementStrain& s);
 
 /// Quality of element e in the current configuration (see the file comment).
 double element_quality(const TriangleMesh& m, size_t e);

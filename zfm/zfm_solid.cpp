@@ -419,8 +419,7 @@ void ZfmSolid::maintain_quality(Body& b, double t) {
   // rather than in the next linear solve.
   for (size_t e = 0; e < b.mesh.elements(); ++e) {
     ElementStrain st = element_strain(b.mesh, e, grid_.axisymmetric());
-    const Eigen::Matrix2d B = st.A * st.A.transpose();
-    double lambda = principal_stretch(B(0, 0), B(0, 1), B(1, 1), st.hoop * st.hoop);
+    double lambda = largest_stretch(st);
     if (!(st.A.determinant() > 0))
       throw std::runtime_error("ZFM: after re-meshing body '" + b.spec.name + "' at t = " + std::to_string(t) +
                                ", element " + std::to_string(e) +
@@ -545,7 +544,7 @@ SolidDiagnostics ZfmSolid::diagnostics(bool with_interface) const {
       ElementGeometry eg = element_geometry(b.mesh, e, axi);
       const Eigen::Matrix2d B = st.A * st.A.transpose();
       double tr = B.trace() + (axi ? st.hoop * st.hoop - 1 : 0.0) - 2;
-      d.max_stretch = std::max(d.max_stretch, principal_stretch(B(0, 0), B(0, 1), B(1, 1), st.hoop * st.hoop));
+      d.max_stretch = std::max(d.max_stretch, largest_stretch(st));
       d.elastic_energy += 0.5 * b.spec.shear_modulus * tr * eg.area * eg.rbar * (axi ? 2 * M_PI : 1.0);
     }
     for (size_t n = 0; n < b.mesh.nodes(); ++n)
