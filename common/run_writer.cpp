@@ -30,7 +30,7 @@ RunWriter::RunWriter(const std::string& path, const Simulation& sim)
   for (const auto& region : sim.fluid().region_names()) names_.push_back("volume_" + region);
   if (sim.solid().present())
   {
-    for (const char* n : {"solid_volume", "solid_volume_change", "solid_max_velocity_inside", "solid_max_stress",
+    for (const char* n : {"solid_volume", "solid_volume_change", "solid_volume_change_det", "solid_max_velocity_inside", "solid_max_stress",
                           "solid_elastic_energy", "solid_max_displacement", "solid_max_stretch"})
       names_.push_back(n);
     for (const auto& n : sim.solid().extra_diagnostic_names()) names_.push_back("solid_" + n);

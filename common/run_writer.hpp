@@ -8,7 +8,8 @@
 ///   /series      t, dt, dt_stable (eq. 29, +inf if no term applies), max_velocity, kinetic_energy, steady_residual,
 ///                viscous_iterations, projection_iterations, phase_<name>_s,
 ///                volume_<fluid> (each fluid after the first), and with a solid
-///                solid_volume, solid_volume_change, solid_max_velocity_inside, solid_max_stress,
+///                solid_volume, solid_volume_change, solid_volume_change_det (from det A),
+///                solid_max_velocity_inside, solid_max_stress,
 ///                solid_elastic_energy, solid_max_displacement, solid_max_stretch
 ///                and solid_<name> for each of the back-end's extra diagnostics
 /// The XDMF sidecar shows the grid fields and, for a Lagrangian back-end, its meshes

@@ -43,8 +43,8 @@ std::string StableDtTerms::limiting() const {
 namespace {
 
 std::vector<double> solid_record(const SolidDiagnostics& d) {
-  std::vector<double> r{d.volume,       d.volume_change,    d.max_velocity_inside, d.max_stress,
-                        d.elastic_energy, d.max_displacement, d.max_stretch};
+  std::vector<double> r{d.volume,         d.volume_change,    d.volume_change_det, d.max_velocity_inside,
+                        d.max_stress,     d.elastic_energy,   d.max_displacement,  d.max_stretch};
   r.insert(r.end(), d.extra.begin(), d.extra.end());
   return r;
 }

@@ -34,6 +34,12 @@ struct FluidState {
 struct SolidDiagnostics {
   double volume = 0.0;               ///< area (planar) or volume of revolution (axisymmetric)
   double volume_change = 0.0;        ///< (V - V0) / V0
+  /// The same change from the map's Jacobian: (V - W) / W, W = integral of det A^-1 over
+  /// the solid (weighted by chi), the resting volume of the material it now holds, so
+  /// V / W - 1 is the mean of det A - 1 over that material. It differs from
+  /// volume_change where the interface has moved through the material (cells entering or
+  /// leaving the solid with their map) rather than the material dilating.
+  double volume_change_det = 0.0;
   double max_velocity_inside = 0.0;  ///< max |u| where phi_s < 0
   double max_stress = 0.0;           ///< max |sigma| (Frobenius)
   /// (mu_s / 2) integral of (tr(A A^T) - d) over the solid: d = 2 planar (per unit

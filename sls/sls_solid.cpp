@@ -265,17 +265,25 @@ void SlsSolid::advance(const FluidState& state, double dt) {
 SolidDiagnostics SlsSolid::diagnostics(bool with_interface) const {
   SolidDiagnostics d;
   d.max_velocity_inside = max_velocity_inside_;
-  double v0 = 0;
+  double v0 = 0, rest = 0;
+  const double revolution = grid_.axisymmetric() ? 2 * M_PI : 1.0;
   for (size_t k = 0; k < bodies_.size(); ++k) {
     const Body& b = bodies_[k];
     d.volume += tools_.enclosed_volume(b.phi_s, eps_);
     v0 += b.volume0;
     CellStress s = stress(k);
+    CellField gx = b.xi_x, gy = b.xi_y;
+    fill_displacement_ghosts(gx, 0);
+    fill_displacement_ghosts(gy, 1);
     for_each_cell(grid_, [&](int i, int j) {
       // W = (mu_s / 2)(tr(A A^T) - d) = (sigma_xx + sigma_yy + sigma_tt) / 2, weighted by chi
       double chi = 1.0 - smoothed_heaviside(b.phi_s(i, j), eps_);
-      d.elastic_energy += chi * 0.5 * (s.xx(i, j) + s.yy(i, j) + s.tt(i, j)) * grid_.cell_volume(i) *
-                          (grid_.axisymmetric() ? 2 * M_PI : 1.0);
+      d.elastic_energy += chi * 0.5 * (s.xx(i, j) + s.yy(i, j) + s.tt(i, j)) * grid_.cell_volume(i) * revolution;
+      // dX dY (R / r) = det A^-1 dx dy: the resting volume of the cell's material
+      double a11 = 1 - (gx(i + 1, j) - gx(i - 1, j)) / (2 * grid_.dx), a12 = -(gx(i, j + 1) - gx(i, j - 1)) / (2 * grid_.dy);
+      double a21 = -(gy(i + 1, j) - gy(i - 1, j)) / (2 * grid_.dx), a22 = 1 - (gy(i, j + 1) - gy(i, j - 1)) / (2 * grid_.dy);
+      double hoop = grid_.axisymmetric() ? (grid_.x_cell(i) - gx(i, j)) / grid_.x_cell(i) : 1.0;
+      rest += chi * (a11 * a22 - a12 * a21) * hoop * grid_.cell_volume(i) * revolution;
       if (b.phi_s(i, j) >= 0) return;
       d.max_stress = std::max(d.max_stress, stress_norm(s, i, j));
       d.max_displacement = std::max(d.max_displacement, std::hypot(b.xi_x(i, j), b.xi_y(i, j)));
@@ -286,6 +294,7 @@ SolidDiagnostics SlsSolid::diagnostics(bool with_interface) const {
     d.interface.insert(d.interface.end(), lines.begin(), lines.end());
   }
   d.volume_change = v0 > 0 ? (d.volume - v0) / v0 : 0.0;
+  d.volume_change_det = rest > 0 ? (d.volume - rest) / rest : 0.0;
   return d;
 }
 

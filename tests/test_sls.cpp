@@ -114,3 +114,29 @@ TEST_CASE("SLS elastic wall in the cavity: the paper's steady state (its volume 
   CHECK(d.max_velocity_inside < 3e-5);
   CHECK(std::fabs(d.volume_change) < 8e-4);
 }
+
+TEST_CASE("SLS volume from det A: a uniform dilation reads the same change from H(phi_s) and from det A", "[sls]") {
+  // xi = c (x - x_c): X = x_c + (1 - c)(x - x_c), det A = (1 - c)^-d, d = 2 planar, 3 on
+  // the axis (the hoop stretch r / R = 1 / (1 - c)); a translation changes neither.
+  // (On the 51^2 cavity the two agree too, +0.164 % and +0.170 % at t = 69.6: the drift
+  // is the map dilating in the interface band, not the interface leaving the material.)
+  const double c = 0.05;
+  for (bool axi : {false, true}) {
+    Scene sc = parse_scene(test::body_in_box_scene("sls", axi), axi ? "sphere.toml" : "disk.toml");
+    const double xc = axi ? 0.0 : 0.5, exact = std::pow(1 - c, axi ? -3 : -2) - 1;
+    SlsSolid s(sc);
+    s.set_displacement(0, [&](double x, double y) { return std::array<double, 2>{c * (x - xc), c * (y - 0.5)}; });
+    SolidDiagnostics d = s.diagnostics(false);
+    std::printf("%s dilation by %.2f: volume change from H %.5f, from det A %.5f, exact %.5f\n",
+                axi ? "axisymmetric" : "planar", c, d.volume_change, d.volume_change_det, exact);
+    // H(phi_s) carries the smoothed interface's curvature error (1.6e-3 and 3.1e-3 of the
+    // change, measured); central differences of a linear map are exact.
+    CHECK(std::fabs(d.volume_change - exact) <= 5e-3 * exact);
+    CHECK(std::fabs(d.volume_change_det - exact) <= 1e-9);
+    s.set_displacement(0, [&](double, double) { return std::array<double, 2>{axi ? 0.0 : 0.03, 0.03}; });
+    d = s.diagnostics(false);
+    std::printf("  translated: from H %.2e, from det A %.2e\n", d.volume_change, d.volume_change_det);
+    CHECK(std::fabs(d.volume_change) <= 1e-3);
+    CHECK(std::fabs(d.volume_change_det) <= 1e-3);
+  }
+}

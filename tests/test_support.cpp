@@ -84,6 +84,34 @@ double order(double e_coarse, double e_fine, double refinement) {
   return std::log(e_coarse / e_fine) / std::log(refinement);
 }
 
+std::string body_in_box_scene(const std::string& backend, bool axisymmetric) {
+  const std::string centre = axisymmetric ? "[0.0, 0.5]" : "[0.5, 0.5]";
+  return std::string(R"(
+[domain]
+x = [0.0, 1.0]
+y = [0.0, 1.0]
+)") + (axisymmetric ? "coordinates = \"axisymmetric\"\n" : "") + R"(
+[grid]
+nx = 64
+ny = 64
+[[fluids]]
+density = 1.0
+viscosity = 1.0
+[boundary]
+left = { type = ")" + (axisymmetric ? "axis" : "no_slip") + R"(" }
+right = { type = "no_slip" }
+bottom = { type = "no_slip" }
+top = { type = "no_slip" }
+[solid]
+backend = ")" + backend + R"("
+[[solid.bodies]]
+region = { type = "disk", center = )" + centre + R"(, radius = 0.25 }
+shear_modulus = 1.0
+[time]
+end = 1.0
+)";
+}
+
 std::string scratch_dir(const std::string& name) {
   std::filesystem::path p = std::filesystem::current_path() / ("scratch_" + name);
   std::filesystem::remove_all(p);

@@ -48,6 +48,10 @@ RigidMotion rigid_motion(Simulation& sim);
 /// its figures printed.
 RigidMotion rigid_rotation(const std::string& backend, int n);
 
+/// Scene text: a solid disk (axisymmetric: a sphere on the axis) of radius 0.25 centred
+/// at y = 0.5 in a unit box of 64^2 cells, no-slip walls, mu_s = 1, with the back-end.
+std::string body_in_box_scene(const std::string& backend, bool axisymmetric);
+
 /// A fresh empty folder under the test binary's folder.
 std::string scratch_dir(const std::string& name);
 

@@ -226,6 +226,23 @@ TEST_CASE("Volume correction: a dilated mesh returns to det A = 1, and an area-p
   }
 }
 
+TEST_CASE("ZFM volume from det A: a uniform dilation reads the same change from the mesh and from its elements", "[zfm]") {
+  // x = x_c + (X - x_c) / (1 - c): det A = (1 - c)^-d on every element (d = 3 on the axis),
+  // exact for linear triangles, so both figures are the change to round-off.
+  const double c = 0.05;
+  for (bool axi : {false, true}) {
+    Scene sc = parse_scene(test::body_in_box_scene("zfm", axi), axi ? "sphere.toml" : "disk.toml");
+    const double xc = axi ? 0.0 : 0.5, exact = std::pow(1 - c, axi ? -3 : -2) - 1, k = 1 / (1 - c) - 1;
+    ZfmSolid s(sc);
+    s.set_displacement(0, [&](double X, double Y) { return std::array<double, 2>{k * (X - xc), k * (Y - 0.5)}; });
+    SolidDiagnostics d = s.diagnostics(false);
+    std::printf("%s dilation by %.2f: volume change %.12f, from det A %.12f, exact %.12f\n",
+                axi ? "axisymmetric" : "planar", c, d.volume_change, d.volume_change_det, exact);
+    CHECK(std::fabs(d.volume_change - exact) <= 1e-12);
+    CHECK(std::fabs(d.volume_change_det - exact) <= 1e-12);
+  }
+}
+
 TEST_CASE("ZFM Couette sandwich: within 2 % of V at 64 cells", "[zfm]") {
   auto e64 = test::couette_errors(64, "zfm");
   std::printf("Couette sandwich (ZFM), 64 cells: |u - u_exact|max / V = %.4f at t = 4, %.4f at t = 4.8\n", e64[0], e64[1]);

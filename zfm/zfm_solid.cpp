@@ -529,7 +529,7 @@ void ZfmSolid::remesh(Body& b) const {
 SolidDiagnostics ZfmSolid::diagnostics(bool with_interface) const {
   SolidDiagnostics d;
   d.max_velocity_inside = max_velocity_inside_;
-  double v0 = 0, q = std::numeric_limits<double>::infinity(), correction = 0, error = 0;
+  double v0 = 0, rest = 0, q = std::numeric_limits<double>::infinity(), correction = 0, error = 0;
   int remeshes = 0, smoothed = 0;
   for (const Body& b : bodies_) {
     d.volume += body_volume(b);
@@ -546,6 +546,7 @@ SolidDiagnostics ZfmSolid::diagnostics(bool with_interface) const {
       double tr = B.trace() + (axi ? st.hoop * st.hoop - 1 : 0.0) - 2;
       d.max_stretch = std::max(d.max_stretch, largest_stretch(st));
       d.elastic_energy += 0.5 * b.spec.shear_modulus * tr * eg.area * eg.rbar * (axi ? 2 * M_PI : 1.0);
+      rest += eg.area0 * eg.rbar0 * (axi ? 2 * M_PI : 1.0);  // the element's resting volume
     }
     for (size_t n = 0; n < b.mesh.nodes(); ++n)
       d.max_displacement = std::max(d.max_displacement, (b.mesh.x[n] - b.mesh.X[n]).norm());
@@ -558,6 +559,7 @@ SolidDiagnostics ZfmSolid::diagnostics(bool with_interface) const {
     d.interface.insert(d.interface.end(), lines.begin(), lines.end());
   }
   d.volume_change = v0 > 0 ? (d.volume - v0) / v0 : 0.0;
+  d.volume_change_det = rest > 0 ? (d.volume - rest) / rest : 0.0;  // differs after a re-mesh
   d.extra = {q, correction, error, static_cast<double>(remeshes), static_cast<double>(smoothed)};
   return d;
 }
