@@ -51,7 +51,11 @@
 /// velocity from the fluid's at phi_s = 0 to the extension's at 0.7 or 1.5 dx halved the
 /// 51^2 cavity's volume change but brought kicks back (max |u| inside 5.1e-4 and 2.1e-4
 /// after t = 40). Re-initializing phi_s with the subcell fix took the 101^2 volume change
-/// to +0.085 % but raised the rotating disk's stress by a fifth.
+/// to +0.085 % but raised the rotating disk's stress by a fifth. What is left is the map
+/// dilating in the interface band (diagnostics' volume_change_det reads the same change
+/// from det A), in the columns where a cell centre lingers within about 0.2 dx of the
+/// interface; a constant velocity extension (51^2: +0.258 % against +0.164 %) or no
+/// re-initialization of phi_s (+0.238 %) make it larger.
 /// Beyond the band the map is reset to the identity (xi = 0): it is never used there,
 /// and tracked it winds up without bound in a vortex.
 ///
