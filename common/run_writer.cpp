@@ -30,9 +30,7 @@ RunWriter::RunWriter(const std::string& path, const Simulation& sim)
   for (const auto& region : sim.fluid().region_names()) names_.push_back("volume_" + region);
   if (sim.solid().present())
   {
-    for (const char* n : {"solid_volume", "solid_volume_change", "solid_volume_change_det", "solid_max_velocity_inside", "solid_max_stress",
-                          "solid_elastic_energy", "solid_max_displacement", "solid_max_stretch"})
-      names_.push_back(n);
+    names_.insert(names_.end(), solid_column_names().begin(), solid_column_names().end());
     for (const auto& n : sim.solid().extra_diagnostic_names()) names_.push_back("solid_" + n);
   }
   series_.resize(names_.size());

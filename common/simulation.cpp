@@ -45,11 +45,19 @@ namespace {
 std::vector<double> solid_record(const SolidDiagnostics& d) {
   std::vector<double> r{d.volume,         d.volume_change,    d.volume_change_det, d.max_velocity_inside,
                         d.max_stress,     d.elastic_energy,   d.max_displacement,  d.max_stretch};
+  static_assert(static_cast<size_t>(SolidColumn::count) == 8, "solid_record and SolidColumn list the same figures");
   r.insert(r.end(), d.extra.begin(), d.extra.end());
   return r;
 }
 
 }  // namespace
+
+const std::vector<std::string>& solid_column_names() {
+  static const std::vector<std::string> names{"solid_volume",        "solid_volume_change", "solid_volume_change_det",
+                                              "solid_max_velocity_inside", "solid_max_stress",
+                                              "solid_elastic_energy", "solid_max_displacement", "solid_max_stretch"};
+  return names;
+}
 
 Simulation::Simulation(const Scene& scene, std::unique_ptr<SolidModel> solid)
     : scene_(scene),

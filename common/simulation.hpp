@@ -27,6 +27,8 @@
 /// (P p0 = -D~ F(t0)), so that a fluid at rest under gravity stays at rest from step 1.
 #include <memory>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "advection.hpp"
 #include "body_force.hpp"
@@ -37,6 +39,21 @@
 
 namespace fsiv {
 
+/// The columns of StepRecord::solid, in order, before the back-end's extra figures.
+enum class SolidColumn : size_t {
+  volume,
+  volume_change,
+  volume_change_det,
+  max_velocity_inside,
+  max_stress,
+  elastic_energy,
+  max_displacement,
+  max_stretch,
+  count
+};
+/// Their time-series names ("solid_volume", ...), in the same order.
+const std::vector<std::string>& solid_column_names();
+
 struct StepRecord {
   double t = 0, dt = 0;
   double dt_stable = 0;  ///< the eq. (29) bound (without the cfl factor) at the step's start; +inf if none applies
@@ -44,10 +61,10 @@ struct StepRecord {
   int viscous_iterations = 0, projection_iterations = 0;
   PhaseTimes phase_s{};
   std::vector<double> region_volumes;  ///< one per fluid after the first
-  /// volume, volume_change, max_velocity_inside, max_stress, elastic_energy, max_displacement,
-  /// max_stretch, then the back-end's extra
-  /// figures (SolidModel::extra_diagnostic_names), when a solid is present
+  /// The SolidColumn figures, then the back-end's extra figures
+  /// (SolidModel::extra_diagnostic_names), when a solid is present
   std::vector<double> solid;
+  double solid_at(SolidColumn c) const { return solid.at(static_cast<size_t>(c)); }
 };
 
 /// The eq. (29) terms of a scene; +inf for a term whose module is absent.

@@ -24,7 +24,7 @@ EnergyHistory energy_history(const std::string& backend) {
   double lowest = h.initial;
   while (sim.time() < sc.t_end - 1e-12) {
     StepRecord r = sim.step(sim.next_dt());
-    double elastic = r.solid.at(4), total = r.kinetic_energy + elastic;
+    double elastic = r.solid_at(SolidColumn::elastic_energy), total = r.kinetic_energy + elastic;
     h.worst_rise = std::max(h.worst_rise, total - lowest);  // any rise above the lowest level so far
     lowest = std::min(lowest, total);
     h.peak_elastic = std::max(h.peak_elastic, elastic);

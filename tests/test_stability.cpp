@@ -278,7 +278,7 @@ TEST_CASE("The droplet case, coarse: both back-ends complete and agree (the curv
       }
       c.t.push_back(r.t);
       c.umax.push_back(r.max_velocity);
-      c.volume_change = std::max(c.volume_change, std::fabs(r.solid.at(1)));
+      c.volume_change = std::max(c.volume_change, std::fabs(r.solid_at(SolidColumn::volume_change)));
     }
     return c;
   };
