@@ -28,6 +28,7 @@ nlohmann::json facts_json(const RunFacts& f) {
                    {"t_final", f.t_final},
                    {"volume_change_final", f.volume_change_final},
                    {"volume_change_max", f.volume_change_max},
+                   {"volume_change_det_final", f.volume_change_det_final},
                    {"max_velocity_inside_final", f.max_velocity_inside_final},
                    {"kinetic_energy_final", f.kinetic_energy_final},
                    {"elastic_energy_final", f.elastic_energy_final}};
@@ -54,11 +55,12 @@ nlohmann::json comparison_json(const RunComparison& c) {
 
 void print_comparison(const RunComparison& c) {
   auto row = [](const RunFacts& f) {
-    return fmt::format("{:<5} {:<10} {:>8.0f} {:>9.2f} {:>13.3e} {:>13.3e} {:>12.3e}  {}\n", f.backend, f.status, f.steps,
-                       f.wall_s, f.volume_change_final, f.volume_change_max, f.max_velocity_inside_final, f.path);
+    return fmt::format("{:<5} {:<10} {:>8.0f} {:>9.2f} {:>13.3e} {:>13.3e} {:>13.3e} {:>12.3e}  {}\n", f.backend, f.status,
+                       f.steps, f.wall_s, f.volume_change_final, f.volume_change_max, f.volume_change_det_final,
+                       f.max_velocity_inside_final, f.path);
   };
-  std::cout << fmt::format("{:<5} {:<10} {:>8} {:>9} {:>13} {:>13} {:>12}  {}\n", "run", "status", "steps", "wall_s",
-                           "dV/V final", "max |dV/V|", "max|u| in", "file");
+  std::cout << fmt::format("{:<5} {:<10} {:>8} {:>9} {:>13} {:>13} {:>13} {:>12}  {}\n", "run", "status", "steps",
+                           "wall_s", "dV/V final", "max |dV/V|", "det A: final", "max|u| in", "file");
   std::cout << row(c.a) << row(c.b);
   if (c.b.wall_s > 0) std::cout << fmt::format("cost ratio {}/{} = {:.3f}\n", c.a.backend, c.b.backend, c.a.wall_s / c.b.wall_s);
   std::cout << fmt::format("\n{:>10} {:>12} {:>12} {:>12} {:>12} {:>12}{}\n", "t", "Hausdorff/dx", "mean/dx",

@@ -143,12 +143,14 @@ def main(folder, chosen):
         parts.append("<p>Scene <code>%s</code> %s</p>" % (html.escape(c.get("scene", "")),
                                                           html.escape(" ".join("--set " + s for s in c.get("sets", [])))))
         parts.append("<table><tr><th>back-end</th><th>status</th><th>steps</th><th>wall [s]</th>"
-                     "<th>dV/V final</th><th>max |dV/V|</th><th>max |u| inside, end</th></tr>")
+                     "<th>dV/V final</th><th>max |dV/V|</th><th>dV/V from det A, final</th><th>max |u| inside, end</th></tr>")
         for key in ("a", "b"):
             r = c[key]
-            parts.append("<tr><td>%s</td><td>%s</td><td>%d</td><td>%.2f</td><td>%.3e</td><td>%.3e</td><td>%.3e</td></tr>"
+            parts.append("<tr><td>%s</td><td>%s</td><td>%d</td><td>%.2f</td><td>%.3e</td><td>%.3e</td><td>%.3e</td>"
+                         "<td>%.3e</td></tr>"
                          % (r["backend"], html.escape(r["status"]), r["steps"], r["wall_s"], r["volume_change_final"],
-                            r["volume_change_max"], r["max_velocity_inside_final"]))
+                            r["volume_change_max"], r.get("volume_change_det_final", 0.0),
+                            r["max_velocity_inside_final"]))
         parts.append("</table>")
         if c["b"]["wall_s"] > 0:
             parts.append("<p>Cost ratio %s / %s = %.3f (solver wall time of each run).</p>"

@@ -47,6 +47,7 @@ RunFacts read_run_facts(const std::string& path) {
   if (r.has_series("solid_volume_change")) {
     for (double v : r.series("solid_volume_change")) f.volume_change_max = std::max(f.volume_change_max, std::fabs(v));
     f.volume_change_final = last_or_zero(r, "solid_volume_change");
+    f.volume_change_det_final = last_or_zero(r, "solid_volume_change_det");
     f.max_velocity_inside_final = last_or_zero(r, "solid_max_velocity_inside");
     f.elastic_energy_final = last_or_zero(r, "solid_elastic_energy");
   }

@@ -28,6 +28,7 @@ struct RunFacts {
   std::string path, backend, status, reason;
   double steps = 0, wall_s = 0, t_final = 0;
   double volume_change_final = 0, volume_change_max = 0, max_velocity_inside_final = 0;
+  double volume_change_det_final = 0;  ///< the same change read from det A (solid_volume_change_det)
   double kinetic_energy_final = 0, elastic_energy_final = 0;
   /// maxima over the run: |u| in the domain, the solid's stress, displacement and principal stretch
   double max_velocity = 0, max_stress = 0, max_displacement = 0, max_stretch = 0;
