@@ -56,9 +56,9 @@
 /// from det A), in the columns where a cell centre lingers within about 0.2 dx of the
 /// interface; a constant velocity extension (51^2: +0.258 % against +0.164 %) or no
 /// re-initialization of phi_s (+0.238 %) make it larger. The advection step makes it: det
-/// A^-1 there follows the central divergence of the extended velocity, which the face
-/// averages of the MAC velocity do not keep at zero where dv/dy changes within a few
-/// cells, as across the interface (README, "SLS back-end").
+/// A^-1 there follows the divergence of the velocity the map moves with, which is zero
+/// (at the nodes) for the fluid's face averages but not where they meet the linear
+/// extension along a sheared, converging surface flow (README, "SLS back-end").
 /// Beyond the band the map is reset to the identity (xi = 0): it is never used there,
 /// and tracked it winds up without bound in a vortex.
 ///
