@@ -58,7 +58,9 @@
 /// re-initialization of phi_s (+0.238 %) make it larger. The advection step makes it: det
 /// A^-1 there follows the divergence of the velocity the map moves with, which is zero
 /// (at the nodes) for the fluid's face averages but not where they meet the linear
-/// extension along a sheared, converging surface flow (README, "SLS back-end").
+/// extension along a sheared, converging surface flow (README, "SLS back-end"). A
+/// prototype extending a stream function instead took the 101^2 cavity's change to
+/// +0.0056 % but broke rigid rotation; the README says what it still needs.
 /// Beyond the band the map is reset to the identity (xi = 0): it is never used there,
 /// and tracked it winds up without bound in a vortex.
 ///
