@@ -1,6 +1,7 @@
 #include "sls_solid.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -21,6 +22,13 @@ PlaneStress neo_hookean(double a11, double a12, double a21, double a22, double m
   double det = a11 * a22 - a12 * a21;
   double f11 = a22 / det, f12 = -a12 / det, f21 = -a21 / det, f22 = a11 / det;  // A = (A^-1)^-1
   return {mu * (f11 * f11 + f12 * f12 - 1), mu * (f21 * f21 + f22 * f22 - 1), mu * (f11 * f21 + f12 * f22)};
+}
+
+/// A^-1 = dX/dx = I - grad xi at cell (i, j), by central differences (eq. 19); the ghosts
+/// of xi filled.
+std::array<double, 4> inverse_gradient(const Grid& g, const CellField& gx, const CellField& gy, int i, int j) {
+  return {1 - (gx(i + 1, j) - gx(i - 1, j)) / (2 * g.dx), -(gx(i, j + 1) - gx(i, j - 1)) / (2 * g.dy),
+          -(gy(i + 1, j) - gy(i - 1, j)) / (2 * g.dx), 1 - (gy(i, j + 1) - gy(i, j - 1)) / (2 * g.dy)};
 }
 
 }  // namespace
@@ -139,9 +147,7 @@ CellStress SlsSolid::stress(size_t k) const {
   fill_displacement_ghosts(gy, 1);
   const double mu = b.spec.shear_modulus;
   for_each_cell(grid_, [&](int i, int j) {
-    // A^-1 = dX/dx = I - grad xi (eq. 19)
-    double a11 = 1 - (gx(i + 1, j) - gx(i - 1, j)) / (2 * grid_.dx), a12 = -(gx(i, j + 1) - gx(i, j - 1)) / (2 * grid_.dy);
-    double a21 = -(gy(i + 1, j) - gy(i - 1, j)) / (2 * grid_.dx), a22 = 1 - (gy(i, j + 1) - gy(i, j - 1)) / (2 * grid_.dy);
+    const auto [a11, a12, a21, a22] = inverse_gradient(grid_, gx, gy, i, j);
     PlaneStress p = neo_hookean(a11, a12, a21, a22, mu);
     xx(i, j) = p.xx;
     yy(i, j) = p.yy;
@@ -280,8 +286,7 @@ SolidDiagnostics SlsSolid::diagnostics(bool with_interface) const {
       double chi = 1.0 - smoothed_heaviside(b.phi_s(i, j), eps_);
       d.elastic_energy += chi * 0.5 * (s.xx(i, j) + s.yy(i, j) + s.tt(i, j)) * grid_.cell_volume(i) * revolution;
       // dX dY (R / r) = det A^-1 dx dy: the resting volume of the cell's material
-      double a11 = 1 - (gx(i + 1, j) - gx(i - 1, j)) / (2 * grid_.dx), a12 = -(gx(i, j + 1) - gx(i, j - 1)) / (2 * grid_.dy);
-      double a21 = -(gy(i + 1, j) - gy(i - 1, j)) / (2 * grid_.dx), a22 = 1 - (gy(i, j + 1) - gy(i, j - 1)) / (2 * grid_.dy);
+      const auto [a11, a12, a21, a22] = inverse_gradient(grid_, gx, gy, i, j);
       double hoop = grid_.axisymmetric() ? (grid_.x_cell(i) - gx(i, j)) / grid_.x_cell(i) : 1.0;
       rest += chi * (a11 * a22 - a12 * a21) * hoop * grid_.cell_volume(i) * revolution;
       if (b.phi_s(i, j) >= 0) return;
