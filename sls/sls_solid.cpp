@@ -138,13 +138,22 @@ void SlsSolid::fill_odd_on_axis(CellField& f) const {
     for (int j = -CellField::ghost; j < grid_.ny + CellField::ghost; ++j) f(-k, j) = -f(k - 1, j);
 }
 
+std::array<CellField, 2> SlsSolid::displacement_with_ghosts(const Body& b) const {
+  std::array<CellField, 2> g{b.xi_x, b.xi_y};
+  fill_displacement_ghosts(g[0], 0);
+  fill_displacement_ghosts(g[1], 1);
+  return g;
+}
+
 CellStress SlsSolid::stress(size_t k) const {
+  const std::array<CellField, 2> g = displacement_with_ghosts(bodies_[k]);
+  return stress(k, g[0], g[1]);
+}
+
+CellStress SlsSolid::stress(size_t k, const CellField& gx, const CellField& gy) const {
   const Body& b = bodies_[k];
   CellStress s(grid_);
   CellField &xx = s.xx, &yy = s.yy, &xy = s.xy, &tt = s.tt;
-  CellField gx = b.xi_x, gy = b.xi_y;
-  fill_displacement_ghosts(gx, 0);
-  fill_displacement_ghosts(gy, 1);
   const double mu = b.spec.shear_modulus;
   for_each_cell(grid_, [&](int i, int j) {
     const auto [a11, a12, a21, a22] = inverse_gradient(grid_, gx, gy, i, j);
@@ -277,10 +286,9 @@ SolidDiagnostics SlsSolid::diagnostics(bool with_interface) const {
     const Body& b = bodies_[k];
     d.volume += tools_.enclosed_volume(b.phi_s, eps_);
     v0 += b.volume0;
-    CellStress s = stress(k);
-    CellField gx = b.xi_x, gy = b.xi_y;
-    fill_displacement_ghosts(gx, 0);
-    fill_displacement_ghosts(gy, 1);
+    const std::array<CellField, 2> g = displacement_with_ghosts(b);
+    const CellField &gx = g[0], &gy = g[1];  // named references: lambdas capture them (C++17)
+    CellStress s = stress(k, gx, gy);
     for_each_cell(grid_, [&](int i, int j) {
       // W = (mu_s / 2)(tr(A A^T) - d) = (sigma_xx + sigma_yy + sigma_tt) / 2, weighted by chi
       double chi = 1.0 - smoothed_heaviside(b.phi_s(i, j), eps_);

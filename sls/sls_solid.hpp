@@ -120,6 +120,11 @@ class SlsSolid final : public SolidModel {
     mutable double rho_seen = 1.0;
   };
   double reference_distance(const Body& b, double X, double Y) const;
+  /// Body k's stress from its displacement with the ghosts filled (gx, gy), which the
+  /// diagnostics reuse for det A.
+  CellStress stress(size_t k, const CellField& gx, const CellField& gy) const;
+  /// A copy of b's displacement components with their ghosts filled (fill_displacement_ghosts).
+  std::array<CellField, 2> displacement_with_ghosts(const Body& b) const;
   /// phi_s = phi0_s(X, Y), re-initialized; with keep_far (after an advance), cells beyond
   /// half the band keep theirs and a cell outside falls by at most max_move.
   void update_signed_distance(Body& b, bool keep_far = false,
