@@ -17,6 +17,19 @@ constexpr std::array<const char*, phase_count> phase_names{"forces",    "couplin
 
 using PhaseTimes = std::array<double, phase_count>;
 
+/// Adds its lifetime, in seconds, to `sink`: a back-end's own split of its phases.
+class Stopwatch {
+ public:
+  explicit Stopwatch(double& sink) : sink_(sink), start_(std::chrono::steady_clock::now()) {}
+  ~Stopwatch() { sink_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+  Stopwatch(const Stopwatch&) = delete;
+  Stopwatch& operator=(const Stopwatch&) = delete;
+
+ private:
+  double& sink_;
+  std::chrono::steady_clock::time_point start_;
+};
+
 /// Adds the lifetime of the object to one phase's slot.
 class ScopedPhase {
  public:

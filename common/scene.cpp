@@ -432,6 +432,10 @@ Scene read(const toml::table& root, const std::string& file) {
     body.tracked_outside = b.number("tracked_outside", 0.7);
     if (!(body.tracked_outside >= 0 && body.tracked_outside <= 0.5 * body.band_cells))
       b.fail("tracked_outside", "must be in [0, band_cells / 2] (cells outside the interface)");
+    body.divergence_free_outside = b.number("divergence_free_outside", 5.0);
+    if (!(body.divergence_free_outside == 0 ||
+          (body.divergence_free_outside >= 1 && body.divergence_free_outside <= body.band_cells)))
+      b.fail("divergence_free_outside", "must be 0 (off) or in [1, band_cells] (cells outside the interface)");
     body.density = fluid_density_inside(sc, *body.region);
     b.finish();
     sc.solid_bodies.push_back(std::move(body));

@@ -53,6 +53,9 @@ struct SolidBodySpec {
   /// outside keep their advected map (0: from the interface, the paper's rule;
   /// sls_solid.hpp has the measurements)
   double tracked_outside = 0.7;
+  /// SLS: in the cells with 0 <= phi_s < this * dx the map moves with the divergence-free
+  /// fit of the extended velocity (sls/divergence_free_band.hpp; 0: the extension itself)
+  double divergence_free_outside = 5.0;
 };
 
 /// A centreline profile from published data to compare against at the end of a run.

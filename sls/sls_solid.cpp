@@ -7,7 +7,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "divergence_free_band.hpp"
 #include "fluid_model.hpp"
+#include "phase_timer.hpp"
 
 namespace fsiv {
 
@@ -231,7 +233,11 @@ void SlsSolid::set_displacement(size_t k, const std::function<std::array<double,
 void SlsSolid::add_coupling_force(const FluidState& state, VelocityField& accel) const {
   for (size_t k = 0; k < bodies_.size(); ++k) {
     const Body& b = bodies_[k];
-    add_coupling(grid_, bc_, stress(k), b.phi_s, eps_, state.density, split_coupling_, accel);
+    const CellStress s = [&] {
+      Stopwatch sw(timings_.stress);
+      return stress(k);
+    }();
+    add_coupling(grid_, bc_, s, b.phi_s, eps_, state.density, split_coupling_, accel);
     b.rho_seen = min_density_in_solid(grid_, b.phi_s, eps_, state.density, b.spec.density);
   }
 }
@@ -249,26 +255,40 @@ void SlsSolid::advance(const FluidState& state, double dt) {
     const LevelSetTools::GhostFill radial = [this](CellField& f) { fill_displacement_ghosts(f, 0); };
     const LevelSetTools::GhostFill axial = [this](CellField& f) { fill_displacement_ghosts(f, 1); };
     CellField ue = uc, ve = vc;  // the extended velocity
-    tools_.extend(b.phi_s, ue, band, sweeps, true, radial);
-    tools_.extend(b.phi_s, ve, band, sweeps, true, axial);
+    {
+      Stopwatch sw(timings_.velocity_extension);
+      tools_.extend(b.phi_s, ue, band, sweeps, true, radial);
+      tools_.extend(b.phi_s, ve, band, sweeps, true, axial);
+    }
+    if (b.spec.divergence_free_outside > 0) {
+      Stopwatch sw(timings_.divergence_free);
+      make_band_divergence_free(grid_, bc_, state.velocity, b.phi_s, b.spec.divergence_free_outside, ue, ve);
+    }
     auto velocity_at = [&](double, CellField& u, CellField& v) {
       u = ue;
       v = ve;
     };
-    tools_.advect(b.xi_x, velocity_at, state.t, dt, &ue, radial);
-    tools_.advect(b.xi_y, velocity_at, state.t, dt, &ve, axial);
-    // The map is extended from phi_s < tracked_outside (sls_solid.hpp): the first cells
-    // outside keep their advected map, so the zero contour lies between tracked values.
-    CellField from = b.phi_s;
-    for_each_cell(grid_, [&](int i, int j) { from(i, j) -= b.spec.tracked_outside * grid_.min_spacing(); });
-    tools_.extend(from, b.xi_x, band, sweeps, true, radial);  // linear: the map's gradient is the strain
-    tools_.extend(from, b.xi_y, band, sweeps, true, axial);
-    // Beyond the band the map is not used: reset it there (X = x), instead of letting the
-    // fluid's circulation wind it up without bound (the elastic-wall cavity's vortex took
-    // it to non-finite values by t = 16.7).
-    for_each_cell(grid_, [&](int i, int j) {
-      if (b.phi_s(i, j) >= band) b.xi_x(i, j) = b.xi_y(i, j) = 0.0;
-    });
+    {
+      Stopwatch sw(timings_.map_advection);
+      tools_.advect(b.xi_x, velocity_at, state.t, dt, &ue, radial);
+      tools_.advect(b.xi_y, velocity_at, state.t, dt, &ve, axial);
+    }
+    {
+      Stopwatch sw(timings_.map_extension);
+      // The map is extended from phi_s < tracked_outside (sls_solid.hpp): the first cells
+      // outside keep their advected map, so the zero contour lies between tracked values.
+      CellField from = b.phi_s;
+      for_each_cell(grid_, [&](int i, int j) { from(i, j) -= b.spec.tracked_outside * grid_.min_spacing(); });
+      tools_.extend(from, b.xi_x, band, sweeps, true, radial);  // linear: the map's gradient is the strain
+      tools_.extend(from, b.xi_y, band, sweeps, true, axial);
+      // Beyond the band the map is not used: reset it there (X = x), instead of letting the
+      // fluid's circulation wind it up without bound (the elastic-wall cavity's vortex took
+      // it to non-finite values by t = 16.7).
+      for_each_cell(grid_, [&](int i, int j) {
+        if (b.phi_s(i, j) >= band) b.xi_x(i, j) = b.xi_y(i, j) = 0.0;
+      });
+    }
+    Stopwatch sw(timings_.signed_distance);
     double umax = 0;  // the solid's speed: a linear extension grows without bound far out in the band
     for_each_cell(grid_, [&](int i, int j) {
       if (b.phi_s(i, j) < grid_.min_spacing()) umax = std::max(umax, std::hypot(ue(i, j), ve(i, j)));

@@ -51,16 +51,29 @@
 /// velocity from the fluid's at phi_s = 0 to the extension's at 0.7 or 1.5 dx halved the
 /// 51^2 cavity's volume change but brought kicks back (max |u| inside 5.1e-4 and 2.1e-4
 /// after t = 40). Re-initializing phi_s with the subcell fix took the 101^2 volume change
-/// to +0.085 % but raised the rotating disk's stress by a fifth. What is left is the map
-/// dilating in the interface band (diagnostics' volume_change_det reads the same change
+/// to +0.085 % but raised the rotating disk's stress by a fifth. What was left then was the
+/// map dilating in the interface band (diagnostics' volume_change_det reads the same change
 /// from det A), in the columns where a cell centre lingers within about 0.2 dx of the
 /// interface; a constant velocity extension (51^2: +0.258 % against +0.164 %) or no
-/// re-initialization of phi_s (+0.238 %) make it larger. The advection step makes it: det
+/// re-initialization of phi_s (+0.238 %) made it larger. The advection step made it: det
 /// A^-1 there follows the divergence of the velocity the map moves with, which is zero
 /// (at the nodes) for the fluid's face averages but not where they meet the linear
-/// extension along a sheared, converging surface flow (README, "SLS back-end"). A
-/// prototype extending a stream function instead took the 101^2 cavity's change to
-/// +0.0056 % but broke rigid rotation; the README says what it still needs.
+/// extension along a sheared, converging surface flow (README, "SLS back-end").
+///
+/// So in the cells with 0 <= phi_s < divergence_free_outside (a body key, default 5 dx)
+/// the map moves with the divergence-free fit of the extended velocity: a stream function
+/// at the nodes fitted to the fluid's faces inside and the extension's outside
+/// (divergence_free_band.hpp). It is exact for rigid motion. Measured, with it (without):
+///   cavity, volume change: 51^2 +0.011 % (+0.164 %), 101^2 +0.0061 % (+0.089 %);
+///     max |u| inside at t = 69.6 2.2e-6 (2.8e-5), 9.8e-7 (3.3e-6);
+///   rigid rotation, max |sigma| / mu_s: 0.110 (0.082) at 32^2, 0.016 (0.019) at 64^2;
+///   the soft disk in shear, 64 x 32: a stretch of 3 at t = 2.48 (2.14; simple shear
+///     predicts 2.7) with the volume -0.09 % (+0.50 %), but the run stops at t = 3.3 (it
+///     completed, +4.3 %): the disk is a ribbon two to five cells thick by then and its
+///     tips tear the map. At 128 x 64: 3 at t = 2.59, -0.09 %; torn at t = 3.8 (3.1).
+/// It costs a CHOLMOD factorization of the band's nodes per step (101^2 cavity: the solid
+/// phase 35.0 against 31.9 ms a step).
+///
 /// Beyond the band the map is reset to the identity (xi = 0): it is never used there,
 /// and tracked it winds up without bound in a vortex.
 ///
@@ -90,6 +103,14 @@
 
 namespace fsiv {
 
+/// SLS's own split of its phases, seconds summed over the run (the benchmark reads it):
+/// the solid phase's velocity extension, divergence-free fit, map advection, map
+/// extension and new phi_s, and the coupling phase's stress.
+struct SlsTimings {
+  double velocity_extension = 0, divergence_free = 0, map_advection = 0, map_extension = 0, signed_distance = 0,
+         stress = 0;
+};
+
 class SlsSolid final : public SolidModel {
  public:
   explicit SlsSolid(const Scene& scene);
@@ -106,6 +127,7 @@ class SlsSolid final : public SolidModel {
   CellStress stress(size_t k) const;
   /// Sets body k's displacement xi(x, y) (tests, restarts) and its signed distance.
   void set_displacement(size_t k, const std::function<std::array<double, 2>(double, double)>& xi);
+  const SlsTimings& timings() const { return timings_; }
 
  private:
   struct Body {
@@ -138,6 +160,7 @@ class SlsSolid final : public SolidModel {
   Grid grid_;
   BoundaryConditions bc_;
   LevelSetTools tools_;
+  mutable SlsTimings timings_;
   double eps_;
   double max_velocity_inside_ = 0.0;
   bool split_coupling_ = false;

@@ -6,15 +6,21 @@
 //   build/tests/bench_solid_step --benchmark_filter='/101'
 //
 // Each row reports the step's phase split (ms per step: "solid" is the solid's advance,
-// "coupling" its force on the fluid) and, for ZFM, its own split: node
-// velocity interpolation, volume correction, quality check, FE stress, ZZ recovery,
-// transfer to the grid (signed distance and stress at the cells). All rows step with
-// dt = 1.4 / n, just under the eq. (29) elastic bound. The SLS share of the
-// step over the fluid alone is the difference to the "none" row of the same size.
+// "coupling" its force on the fluid) and each back-end's own split. ZFM: node velocity
+// interpolation, volume correction, quality check, FE stress, ZZ recovery, transfer to
+// the grid (signed distance and stress at the cells). SLS: velocity extension, its
+// divergence-free fit, map advection (WENO5, RK3), map extension, the new phi_s
+// (interpolation and re-initialization), and the stress (in the coupling phase). All
+// rows step with dt = 1.4 / n, just under the eq. (29) elastic bound. The SLS share of
+// the step over the fluid alone is the difference to the "none" row of the same size.
 #include <benchmark/benchmark.h>
+
+#include <array>
+#include <utility>
 
 #include "scene.hpp"
 #include "simulation.hpp"
+#include "sls_solid.hpp"
 #include "solid_factory.hpp"
 #include "zfm_solid.hpp"
 
@@ -30,7 +36,9 @@ void wall_step(benchmark::State& state, const std::string& backend) {
   Simulation sim(sc, make_solid(sc));
   for (int k = 0; k < 5; ++k) sim.step(sim.next_dt());  // past start-up: factors built
   const auto* zfm = dynamic_cast<const ZfmSolid*>(&sim.solid());
+  const auto* sls = dynamic_cast<const SlsSolid*>(&sim.solid());
   ZfmTimings before = zfm ? zfm->timings() : ZfmTimings{};
+  SlsTimings sls_before = sls ? sls->timings() : SlsTimings{};
   PhaseTimes total{};
   long steps = 0;
   for (auto _ : state) {
@@ -40,16 +48,26 @@ void wall_step(benchmark::State& state, const std::string& backend) {
   }
   for (int k = 0; k < phase_count; ++k)
     if (total[k] > 0) state.counters[std::string(phase_names[k]) + "_ms"] = 1e3 * total[k] / steps;
-  if (zfm) {
-    const ZfmTimings& t = zfm->timings();
-    auto per_step = [&](double now, double then) { return 1e3 * (now - then) / steps; };
-    state.counters["zfm_interp_ms"] = per_step(t.interpolation, before.interpolation);
-    state.counters["zfm_volume_ms"] = per_step(t.volume_correction, before.volume_correction);
-    state.counters["zfm_quality_ms"] = per_step(t.quality, before.quality);
-    state.counters["zfm_fe_ms"] = per_step(t.fe_stress, before.fe_stress);
-    state.counters["zfm_zz_ms"] = per_step(t.recovery, before.recovery);
-    state.counters["zfm_transfer_ms"] = per_step(t.transfer, before.transfer);
-  }
+  // A back-end's own split: counter name and the member of its timings, ms per step.
+  auto report = [&](const auto& parts, const auto& now, const auto& then) {
+    for (const auto& [name, member] : parts) state.counters[name] = 1e3 * (now.*member - then.*member) / steps;
+  };
+  using SlsPart = std::pair<const char*, double SlsTimings::*>;
+  using ZfmPart = std::pair<const char*, double ZfmTimings::*>;
+  static const std::array<SlsPart, 6> sls_parts{{{"sls_vel_ext_ms", &SlsTimings::velocity_extension},
+                                                 {"sls_div_free_ms", &SlsTimings::divergence_free},
+                                                 {"sls_advect_ms", &SlsTimings::map_advection},
+                                                 {"sls_map_ext_ms", &SlsTimings::map_extension},
+                                                 {"sls_phi_s_ms", &SlsTimings::signed_distance},
+                                                 {"sls_stress_ms", &SlsTimings::stress}}};
+  static const std::array<ZfmPart, 6> zfm_parts{{{"zfm_interp_ms", &ZfmTimings::interpolation},
+                                                 {"zfm_volume_ms", &ZfmTimings::volume_correction},
+                                                 {"zfm_quality_ms", &ZfmTimings::quality},
+                                                 {"zfm_fe_ms", &ZfmTimings::fe_stress},
+                                                 {"zfm_zz_ms", &ZfmTimings::recovery},
+                                                 {"zfm_transfer_ms", &ZfmTimings::transfer}}};
+  if (sls) report(sls_parts, sls->timings(), sls_before);
+  if (zfm) report(zfm_parts, zfm->timings(), before);
 }
 
 }  // namespace

@@ -105,6 +105,9 @@ TEST_CASE("Overrides set any key, and bad overrides are named", "[scene]") {
   CHECK(error_of(with_body, {"solid.bodies.0.tracked_outside=0"}).empty());
   CHECK(std::regex_search(error_of(with_body, {"solid.bodies.0.tracked_outside=-0.5"}),
                           std::regex(R"(solid\.bodies\.0\.tracked_outside: must be in \[0, band_cells / 2\])")));
+  CHECK(error_of(with_body, {"solid.bodies.0.divergence_free_outside=0"}).empty());
+  CHECK(std::regex_search(error_of(with_body, {"solid.bodies.0.divergence_free_outside=0.5"}),
+                          std::regex(R"(solid\.bodies\.0\.divergence_free_outside: must be 0 \(off\) or in \[1, band_cells\])")));
 }
 
 TEST_CASE("Stokes without a step size is refused with the reason", "[scene]") {

@@ -5,8 +5,12 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <vector>
 
+#include "boundary.hpp"
+#include "divergence_free_band.hpp"
+#include "level_set.hpp"
 #include "sls_solid.hpp"
 #include "solid_factory.hpp"
 #include "test_support.hpp"
@@ -97,6 +101,84 @@ TEST_CASE("SLS rigid rotation: the stress falls at second order from 32 to 64 ce
   CHECK(p <= 3.0);
 }
 
+TEST_CASE("SLS divergence-free band: the fitted velocity has no node divergence and leaves rigid motion alone", "[sls]") {
+  // A disk (radius 0.25) in a walled unit box at 64^2. The fluid's faces come from the
+  // node differences of a stream function, so they are discretely divergence-free; the
+  // cells outside get a velocity with a dilation added, as a linear extension of a
+  // converging flow would. The fit must keep the cells inside, remove the node divergence
+  // in the band (it is O(1) before), and change nothing when the extension is the fluid's
+  // own linear field (rigid rotation).
+  Scene sc = parse_scene(test::body_in_box_scene("sls", false), "disk.toml");
+  const Grid& g = sc.grid;
+  BoundaryConditions bc(g, sc.boundary);
+  const double outside = 5.0, h = g.min_spacing();
+  CellField phi_s(g);
+  for_each_cell(g, [&](int i, int j) { phi_s(i, j) = std::hypot(g.x_cell(i) - 0.5, g.y_cell(j) - 0.5) - 0.25; });
+  auto faces_from = [&](const std::function<double(double, double)>& psi) {
+    VelocityField vel(g);
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i <= g.nx; ++i) vel.u(i, j) = (psi(g.x_node(i), g.y_node(j + 1)) - psi(g.x_node(i), g.y_node(j))) / g.dy;
+    for (int j = 0; j <= g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) vel.v(i, j) = -(psi(g.x_node(i + 1), g.y_node(j)) - psi(g.x_node(i), g.y_node(j))) / g.dx;
+    return vel;
+  };
+  auto node_divergence = [&](const CellField& uc, const CellField& vc, int i, int j) {
+    return (uc(i, j - 1) + uc(i, j) - uc(i - 1, j - 1) - uc(i - 1, j)) / (2 * g.dx) +
+           (vc(i - 1, j) + vc(i, j) - vc(i - 1, j - 1) - vc(i, j - 1)) / (2 * g.dy);
+  };
+  // The largest node divergence over the nodes whose four cells are all within the band.
+  auto band_divergence = [&](const CellField& uc, const CellField& vc) {
+    double m = 0;
+    for (int j = 1; j < g.ny; ++j)
+      for (int i = 1; i < g.nx; ++i) {
+        bool in = true;
+        for (int c = 0; c < 4; ++c) in = in && phi_s(i - 1 + c % 2, j - 1 + c / 2) < outside * h;
+        if (in) m = std::max(m, std::fabs(node_divergence(uc, vc, i, j)));
+      }
+    return m;
+  };
+
+  // A swirl that vanishes on the walls: psi = sin^2(pi x) sin^2(pi y) / pi.
+  VelocityField swirl = faces_from([](double x, double y) { return std::pow(std::sin(M_PI * x) * std::sin(M_PI * y), 2) / M_PI; });
+  CellField uc(g), vc(g);
+  cell_velocity(g, swirl, uc, vc);
+  for_each_cell(g, [&](int i, int j) {
+    if (phi_s(i, j) < 0) return;
+    uc(i, j) += 0.3 * (g.x_cell(i) - 0.5);
+    vc(i, j) += 0.3 * (g.y_cell(j) - 0.5);
+  });
+  const CellField u0 = uc, v0 = vc;
+  const double before = band_divergence(uc, vc);
+  make_band_divergence_free(g, bc, swirl, phi_s, outside, uc, vc);
+  const double after = band_divergence(uc, vc);
+  double moved_inside = 0, moved_beyond = 0;
+  for_each_cell(g, [&](int i, int j) {
+    double d = std::hypot(uc(i, j) - u0(i, j), vc(i, j) - v0(i, j));
+    if (phi_s(i, j) < 0) moved_inside = std::max(moved_inside, d);
+    if (phi_s(i, j) >= outside * h) moved_beyond = std::max(moved_beyond, d);
+  });
+  std::printf("divergence-free band: max node divergence in the band %.3e before, %.3e after\n", before, after);
+  // The faces of the cells inside are fitted with weight 1e6, not imposed: what is left is
+  // of the order of 1e-6 of the misfit (measured 2.9e-7 of the divergence before).
+  CHECK(before > 0.1);
+  CHECK(after <= 1e-6 * before);
+  CHECK(moved_inside == 0.0);
+  CHECK(moved_beyond == 0.0);
+
+  // Rigid rotation: the extension is the fluid's own linear field, which the fit keeps.
+  VelocityField rotation = faces_from([](double x, double y) { return -0.5 * ((x - 0.5) * (x - 0.5) + (y - 0.5) * (y - 0.5)); });
+  for_each_cell(g, [&](int i, int j) {
+    uc(i, j) = -(g.y_cell(j) - 0.5);
+    vc(i, j) = g.x_cell(i) - 0.5;
+  });
+  const CellField ur = uc, vr = vc;
+  make_band_divergence_free(g, bc, rotation, phi_s, outside, uc, vc);
+  double change = 0;
+  for_each_cell(g, [&](int i, int j) { change = std::max(change, std::hypot(uc(i, j) - ur(i, j), vc(i, j) - vr(i, j))); });
+  std::printf("divergence-free band: rigid rotation changed by %.3e\n", change);
+  CHECK(change <= 1e-9);
+}
+
 TEST_CASE("SLS rigid rotation: no stress, no area drift at 128 cells", "[sls][long]") {
   auto coarse = test::rigid_rotation("sls", 64), fine = test::rigid_rotation("sls", 128);
   CHECK(fine.max_stress <= 1e-2);
@@ -104,7 +186,7 @@ TEST_CASE("SLS rigid rotation: no stress, no area drift at 128 cells", "[sls][lo
   CHECK(std::fabs(fine.final_drift) <= 1e-3);
 }
 
-TEST_CASE("SLS elastic wall in the cavity: the paper's steady state (its volume change does not hold yet)", "[sls][long]") {
+TEST_CASE("SLS elastic wall in the cavity: the paper's steady state and volume change", "[sls][long]") {
   Scene sc = test::scene("cavity_elastic_wall");
   Simulation sim(sc, make_solid(sc));
   while (sim.time() < sc.t_end - 1e-12) sim.step(sim.next_dt());

@@ -2,7 +2,6 @@
 
 #include <Eigen/LU>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -11,22 +10,11 @@
 #include <string>
 
 #include "mesh_generation.hpp"
+#include "phase_timer.hpp"
 #include "patch_recovery.hpp"
 
 namespace fsiv {
 namespace {
-
-class Stopwatch {
- public:
-  explicit Stopwatch(double& sink) : sink_(sink), start_(std::chrono::steady_clock::now()) {}
-  ~Stopwatch() { sink_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
-  Stopwatch(const Stopwatch&) = delete;
-  Stopwatch& operator=(const Stopwatch&) = delete;
-
- private:
-  double& sink_;
-  std::chrono::steady_clock::time_point start_;
-};
 
 double segment_distance(const Point2& p, const Point2& a, const Point2& b) {
   Point2 ab = b - a;
