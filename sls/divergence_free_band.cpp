@@ -61,13 +61,13 @@ void make_band_divergence_free(const Grid& g, const BoundaryConditions& bc, cons
   auto inside = [&](int i, int j) {
     return index.cell_in(i, j) && phi_s(index.wrap_x(i), index.wrap_y(j)) < 0;
   };
-  const double r_axis = 0.5 * g.dx;  // an x-face on the axis is a boundary face: only its weight needs r > 0
-  auto r_xface = [&](int i) { return std::max(g.radius(g.x_node(i)), g.axisymmetric() ? r_axis : 1.0); };
+  // An x-face on the axis is a boundary face: only its weight needs r > 0 there.
+  auto r_xface = [&](int i) { return g.axisymmetric() ? std::max(g.x_node(i), 0.5 * g.dx) : 1.0; };
 
   std::vector<char> seen_x(static_cast<size_t>(g.nx + 1) * g.ny, 0), seen_y(static_cast<size_t>(g.nx) * (g.ny + 1), 0);
   std::vector<Edge> edges;
   auto add_xface = [&](int i, int j) {  // i in [0, nx]: between cells i - 1 and i
-    int iw = bc.periodic_x() ? index.wrap_x(i) : i;
+    const int iw = index.wrap_x(i);
     char& s = seen_x[static_cast<size_t>(j) * (g.nx + 1) + iw];
     if (s) return;
     s = 1;
@@ -81,7 +81,7 @@ void make_band_divergence_free(const Grid& g, const BoundaryConditions& bc, cons
     edges.push_back({index.node(i, j), index.node(i, j + 1), g.radius(g.x_node(i)) * u * g.dy, w});
   };
   auto add_yface = [&](int i, int j) {  // j in [0, ny]: between cells j - 1 and j
-    int jw = bc.periodic_y() ? index.wrap_y(j) : j;
+    const int jw = index.wrap_y(j);
     char& s = seen_y[static_cast<size_t>(jw) * g.nx + i];
     if (s) return;
     s = 1;
