@@ -29,7 +29,8 @@
 /// values. Extended from phi_s < 0 (the paper's rule, tracked_outside = 0), a cell that
 /// the interface passes has its map swapped between tracked and extrapolated: a jump
 /// that kicks the fluid and ratchets the interface where it crosses a row of cell
-/// centres. Measured (SLS, this rule against the paper's):
+/// centres. Measured before the divergence-free fit below (SLS, this rule against the
+/// paper's):
 ///   101^2 cavity: volume change +0.089 % (+0.124 %); max |u| inside 3.3e-6 at t = 69.6
 ///     (2.7e-5) and at most 3.0e-5 after t = 40 (4.9e-4 in kicks);
 ///   rigid rotation, one turn, 128^2: max |sigma| / mu_s 3.6e-3 (6.1e-3), area drift
