@@ -418,6 +418,7 @@ Scene read(const toml::table& root, const std::string& file) {
   if (!(sc.zfm.fold_stretch == 0 || (sc.zfm.fold_stretch > 1 && sc.zfm.fold_stretch < 100)))
     solid.fail("fold_stretch", "must be 0 (off) or in (1, 100): 100 stops the run (a torn solid)");
   sc.zfm.velocity_extension = solid.choice("velocity_extension", {"interface", "core"}, "interface");
+  sc.zfm.transfer = solid.choice("transfer", {"stress", "spread"}, "stress");
   for (Section& b : solid.table_array("bodies", sc.solid_backend != "none")) {
     SolidBodySpec body;
     body.name = b.string("name", "solid" + std::to_string(sc.solid_bodies.size()));

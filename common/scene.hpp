@@ -128,6 +128,11 @@ struct Scene {
     /// chi = 1 (phi_s < -eps), past the smeared mixture zone; zfm_solid.hpp has the
     /// measured trade-off
     std::string velocity_extension = "interface";
+    /// How the solid's stress reaches the fluid: "stress", the recovered nodal stress
+    /// sampled at the cells and taken through div(chi sigma) (solid_coupling.hpp, the
+    /// paper's), or "spread", the elements' nodal forces spread with the weights of the
+    /// node velocity's interpolation, its adjoint (force_spreading.hpp)
+    std::string transfer = "stress";
   } zfm;
   std::vector<ReferenceProfile> references;
 };

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "force_spreading.hpp"
 #include "mesh_generation.hpp"
 #include "phase_timer.hpp"
 #include "patch_recovery.hpp"
@@ -31,6 +32,9 @@ ZfmSolid::ZfmSolid(const Scene& scene)
       split_coupling_(scene.solid_coupling == "split") {
   if (split_coupling_ && grid_.axisymmetric())
     throw SceneError(scene.file, 0, "solid.coupling", "the split form is planar only; use \"conservative\"");
+  if (split_coupling_ && settings_.transfer == "spread")
+    throw SceneError(scene.file, 0, "solid.coupling",
+                     "the split form takes the stress; solid.transfer = \"spread\" carries nodal forces instead");
   for (const SolidBodySpec& spec : scene.solid_bodies) {
     Body b{spec, {}, {}, {}, VolumeCorrector(0.02 * h_, VolumeMeasure::nodal), {}, 0, 0, CellField(grid_), CellStress(grid_), {}, {}, {}, 0, 0, 0};
     try {
@@ -289,7 +293,12 @@ void ZfmSolid::signed_distance(CellField& phi_s) const {
 
 void ZfmSolid::add_coupling_force(const FluidState& state, VelocityField& accel) const {
   for (const Body& b : bodies_) {
-    add_coupling(grid_, bc_, b.cell_stress, b.phi_s, eps_, state.density, split_coupling_, accel);
+    if (settings_.transfer == "spread")
+      spread_nodal_forces(grid_, bc_, b.mesh.x,
+                          elastic_nodal_forces(b.mesh, b.spec.shear_modulus, grid_.axisymmetric()),
+                          held_coordinates(b.mesh), state.density, accel);
+    else
+      add_coupling(grid_, bc_, b.cell_stress, b.phi_s, eps_, state.density, split_coupling_, accel);
     b.rho_seen = min_density_in_solid(grid_, b.phi_s, eps_, state.density, b.spec.density);
   }
 }

@@ -49,6 +49,10 @@
 ///                      fluctuating at 1e-4 inside instead of settling; then the coupling acceleration (1/rho) div(chi
 ///                      sigma) of common/solid_coupling.hpp, the same kernel as SLS,
 ///                      with chi = 1 - H(phi_s) from the mesh's signed distance.
+///                      With solid.transfer = "spread" the elements' nodal forces
+///                      are spread instead, with the interpolation's weights, its
+///                      adjoint (force_spreading.hpp; measured in README "ZFM back-end":
+///                      the cavity wall's creep halves, 9.0e-5 -> 4.6e-5 at 101^2).
 /// phi_s is the distance to the mesh's interface edges (boundary edges not on a domain
 /// side), exact within a band of 2 eps + 4 dx and clamped beyond it; it is negative at
 /// the cell centres that lie in a triangle. Periodic sides are handled by images.
@@ -78,8 +82,9 @@
 /// price is about 4 times the step of mesh_size 1 on the cavity. mesh_size 2 blew up at
 /// t = 0.56 (a re-mesh found crushed elements). Area-averaged nodal stress instead of
 /// ZZ slowed the growth without stopping it; the element stress sampled directly (P0)
-/// was worse. A transfer that is the adjoint of the interpolation (spread nodal forces,
-/// as immersed-boundary methods do) would remove the cause.
+/// was worse. The adjoint transfer (solid.transfer = "spread", force_spreading.hpp) keeps
+/// x1000 at mesh_size 1 running to t = 10, though with max |u| inside 2.8e-4 there
+/// (2.0e-8 at mesh_size 0.5).
 #include <array>
 #include <functional>
 #include <vector>
