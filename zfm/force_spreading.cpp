@@ -31,7 +31,7 @@ std::vector<Point2> elastic_nodal_forces(const TriangleMesh& m, double mu, bool 
 namespace {
 
 /// Where the interpolation's cell (i, j) takes its value: an interior cell and, per
-/// component, the sign of the ghost rule (ZfmSolid::fill_velocity_ghosts).
+/// component, the sign of the wall ghost rule.
 struct CellImage {
   int i, j;
   double sign_x = 1, sign_y = 1;
@@ -67,6 +67,36 @@ double wrap(double v, double lo, double hi) {
 
 }  // namespace
 
+CellStencil cell_stencil(const Grid& g, const BoundaryConditions& bc, Point2 p) {
+  if (bc.periodic_x()) p.x() = wrap(p.x(), g.x0, g.x1());
+  if (bc.periodic_y()) p.y() = wrap(p.y(), g.y0, g.y1());
+  const double s = (p.x() - g.x0) / g.dx - 0.5, t = (p.y() - g.y0) / g.dy - 0.5;
+  const int i = std::clamp(static_cast<int>(std::floor(s)), -1, g.nx - 1);
+  const int j = std::clamp(static_cast<int>(std::floor(t)), -1, g.ny - 1);
+  const double a = std::clamp(s - i, 0.0, 1.0), c = std::clamp(t - j, 0.0, 1.0);
+  const std::array<double, 4> w{(1 - a) * (1 - c), a * (1 - c), (1 - a) * c, a * c};
+  const std::array<int, 4> di{0, 1, 0, 1}, dj{0, 0, 1, 1};
+  CellStencil st;
+  for (int k = 0; k < 4; ++k) {
+    const CellImage im = image_of(g, bc, i + di[k], j + dj[k]);
+    st.i[k] = im.i;
+    st.j[k] = im.j;
+    st.weight[k] = w[k];
+    st.sign_x[k] = im.sign_x;
+    st.sign_y[k] = im.sign_y;
+  }
+  return st;
+}
+
+Point2 interpolate_cell_velocity(const CellStencil& st, const CellField& uc, const CellField& vc) {
+  Point2 u(0, 0);
+  for (int k = 0; k < 4; ++k) {
+    u.x() += st.weight[k] * (st.sign_x[k] * uc(st.i[k], st.j[k]));
+    u.y() += st.weight[k] * (st.sign_y[k] * vc(st.i[k], st.j[k]));
+  }
+  return u;
+}
+
 void spread_nodal_forces(const Grid& g, const BoundaryConditions& bc, const std::vector<Point2>& at,
                          const std::vector<Point2>& force, const std::vector<std::array<bool, 2>>& held,
                          const CellField& rho, VelocityField& accel) {
@@ -74,20 +104,11 @@ void spread_nodal_forces(const Grid& g, const BoundaryConditions& bc, const std:
   fx.fill(0.0);
   fy.fill(0.0);
   for (size_t a = 0; a < at.size(); ++a) {
-    Point2 p = at[a];
-    if (bc.periodic_x()) p.x() = wrap(p.x(), g.x0, g.x1());
-    if (bc.periodic_y()) p.y() = wrap(p.y(), g.y0, g.y1());
-    const double s = (p.x() - g.x0) / g.dx - 0.5, t = (p.y() - g.y0) / g.dy - 0.5;
-    const int i = std::clamp(static_cast<int>(std::floor(s)), -1, g.nx - 1);
-    const int j = std::clamp(static_cast<int>(std::floor(t)), -1, g.ny - 1);
-    const double wx = std::clamp(s - i, 0.0, 1.0), wy = std::clamp(t - j, 0.0, 1.0);
+    const CellStencil st = cell_stencil(g, bc, at[a]);
     const double fa_x = held[a][0] ? 0.0 : force[a].x(), fa_y = held[a][1] ? 0.0 : force[a].y();
-    const std::array<double, 4> w{(1 - wx) * (1 - wy), wx * (1 - wy), (1 - wx) * wy, wx * wy};
-    const std::array<int, 4> di{0, 1, 0, 1}, dj{0, 0, 1, 1};
     for (int k = 0; k < 4; ++k) {
-      const CellImage c = image_of(g, bc, i + di[k], j + dj[k]);
-      fx(c.i, c.j) += c.sign_x * w[k] * fa_x;
-      fy(c.i, c.j) += c.sign_y * w[k] * fa_y;
+      fx(st.i[k], st.j[k]) += st.sign_x[k] * st.weight[k] * fa_x;
+      fy(st.i[k], st.j[k]) += st.sign_y[k] * st.weight[k] * fa_y;
     }
   }
   for (int j = 0; j < accel.u.nj(); ++j)

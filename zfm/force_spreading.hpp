@@ -35,6 +35,19 @@
 
 namespace fsiv {
 
+/// The node velocity's interpolation at p: bilinear in the four cell centres around p
+/// (positions wrapped at periodic sides); a cell beyond a side stands for its interior
+/// image, times the wall ghost rule's sign per component. ZfmSolid reads its node
+/// velocity with it and spread_nodal_forces is its adjoint, so the two cannot drift apart.
+struct CellStencil {
+  std::array<int, 4> i, j;
+  std::array<double, 4> weight, sign_x, sign_y;
+};
+CellStencil cell_stencil(const Grid& grid, const BoundaryConditions& bc, Point2 p);
+
+/// The cell-centred velocity (uc, vc) read through the stencil.
+Point2 interpolate_cell_velocity(const CellStencil& stencil, const CellField& uc, const CellField& vc);
+
 /// The internal elastic force at each node (see the file comment), per radian when
 /// axisymmetric.
 std::vector<Point2> elastic_nodal_forces(const TriangleMesh& m, double shear_modulus, bool axisymmetric);

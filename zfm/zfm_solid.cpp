@@ -100,51 +100,8 @@ std::vector<Point2> ZfmSolid::image_shifts(const TriangleMesh& m) const {
   return shifts;
 }
 
-void ZfmSolid::fill_velocity_ghosts(CellField& uc, CellField& vc) const {
-  // Zero gradient or periodic first; then the wall rules: at a no-slip wall both
-  // components are odd (zero on the wall), at a free-slip wall or the axis the normal one.
-  bc_.fill_ghosts(uc);
-  bc_.fill_ghosts(vc);
-  const Grid& g = grid_;
-  const int G = CellField::ghost;
-  for (Side s : all_sides()) {
-    BoundaryKind k = bc_.side(s).kind;
-    bool wall = k == BoundaryKind::no_slip || k == BoundaryKind::moving_wall;
-    bool slip = k == BoundaryKind::free_slip || k == BoundaryKind::axis;
-    if (!wall && !slip) continue;
-    bool vertical = s == Side::left || s == Side::right;
-    for (CellField* f : {&uc, &vc}) {
-      bool normal = (f == &uc) == vertical;
-      if (!wall && !normal) continue;
-      for (int d = 1; d <= G; ++d) {
-        if (s == Side::left)
-          for (int j = -G; j < g.ny + G; ++j) (*f)(-d, j) = -(*f)(d - 1, j);
-        if (s == Side::right)
-          for (int j = -G; j < g.ny + G; ++j) (*f)(g.nx - 1 + d, j) = -(*f)(g.nx - d, j);
-        if (s == Side::bottom)
-          for (int i = -G; i < g.nx + G; ++i) (*f)(i, -d) = -(*f)(i, d - 1);
-        if (s == Side::top)
-          for (int i = -G; i < g.nx + G; ++i) (*f)(i, g.ny - 1 + d) = -(*f)(i, g.ny - d);
-      }
-    }
-  }
-}
-
-Point2 ZfmSolid::velocity_at(const CellField& uc, const CellField& vc, Point2 p) const {
-  const Grid& g = grid_;
-  auto wrap = [](double v, double lo, double hi) {
-    double len = hi - lo;
-    return lo + std::fmod(std::fmod(v - lo, len) + len, len);
-  };
-  if (bc_.periodic_x()) p.x() = wrap(p.x(), g.x0, g.x1());
-  if (bc_.periodic_y()) p.y() = wrap(p.y(), g.y0, g.y1());
-  double s = (p.x() - g.x0) / g.dx - 0.5, t = (p.y() - g.y0) / g.dy - 0.5;
-  int i = std::clamp(static_cast<int>(std::floor(s)), -1, g.nx - 1), j = std::clamp(static_cast<int>(std::floor(t)), -1, g.ny - 1);
-  double a = std::clamp(s - i, 0.0, 1.0), c = std::clamp(t - j, 0.0, 1.0);
-  auto at = [&](const CellField& f) {
-    return (1 - a) * (1 - c) * f(i, j) + a * (1 - c) * f(i + 1, j) + (1 - a) * c * f(i, j + 1) + a * c * f(i + 1, j + 1);
-  };
-  return {at(uc), at(vc)};
+Point2 ZfmSolid::velocity_at(const CellField& uc, const CellField& vc, const Point2& p) const {
+  return interpolate_cell_velocity(cell_stencil(grid_, bc_, p), uc, vc);
 }
 
 void ZfmSolid::set_topology(Body& b) const {
@@ -327,7 +284,6 @@ void ZfmSolid::advance(const FluidState& state, double dt) {
       const int sweeps = 16 + static_cast<int>(std::ceil(2 * shift / grid_.min_spacing()));
       tools_.extend(from, ue, band, sweeps, true);
       tools_.extend(from, ve, band, sweeps, true);
-      fill_velocity_ghosts(ue, ve);
       std::vector<Point2> velocity(m.nodes());
       auto constrained = [&](size_t n, Point2 u) {
         auto fixed = held(m.side[n]);

@@ -166,8 +166,7 @@ class ZfmSolid final : public SolidModel {
   static constexpr double max_crease_sharpening = M_PI / 4;
   void maintain_quality(Body& b, double t);
   void remesh(Body& b) const;
-  void fill_velocity_ghosts(CellField& uc, CellField& vc) const;
-  Point2 velocity_at(const CellField& uc, const CellField& vc, Point2 p) const;
+  Point2 velocity_at(const CellField& uc, const CellField& vc, const Point2& p) const;
   std::array<bool, 2> held(unsigned side_bits) const;
   /// held() for every node of `m`: the volume correction's fixed coordinates.
   std::vector<std::array<bool, 2>> held_coordinates(const TriangleMesh& m) const;
