@@ -2,6 +2,8 @@
 // fsiv converge reports their orders; fsiv gate exits 1 on a failing gate and names it;
 // ZFM's re-meshing keeps a sheared disk's stress, and without it the run stops with
 // exit code 3 naming the element.
+// Label long: the elastic-wall cavity at 101^2 with both back-ends (issue 5's cavity test).
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdlib>
@@ -43,6 +45,32 @@ TEST_CASE("SLS and ZFM on the Couette sandwich: interfaces within 1 dx, velociti
   CHECK(text.find("TopologyType=\"Triangle\"") != std::string::npos);
   CHECK(text.find("zfm_layer_triangles") != std::string::npos);
   CHECK_THROWS_AS(compare_runs(dir + "/sls.h5", dir + "/missing.h5", {}), std::exception);
+}
+
+TEST_CASE("Elastic-wall cavity, 101^2: ZFM's volume change and interface within 1 dx of SLS's, and the paper's "
+          "steady state (it does not hold yet)",
+          "[zfm][long]") {
+  // Issue 5's cavity test: the scene as it is (both back-ends' defaults), to t = 69.6.
+  // SLS's own figures are tests/test_sls.cpp's; here SLS gives the interface to compare with.
+  // Measured (11 minutes): max |u| inside 8.994e-5, volume change 9.8e-12 at most,
+  // Hausdorff 0.413 dx at most over the 8 snapshots; the last check fails (README, "ZFM back-end").
+  std::string dir = test::scratch_dir("cavity_pair");
+  for (const char* backend : {"sls", "zfm"})
+    REQUIRE(cli_main({"run", test::scene_path("cavity_elastic_wall"), "--solid", backend, "--out",
+                      dir + "/" + backend + ".h5", "--quiet"}) == exit_ok);
+  RunComparison c = compare_runs(dir + "/sls.h5", dir + "/zfm.h5", {});
+  REQUIRE(c.times.size() >= 7);
+  double worst = 0;
+  for (const ComparedTime& t : c.times) {
+    REQUIRE(t.interface);
+    worst = std::max(worst, t.interface->hausdorff / c.dx);
+  }
+  std::printf("cavity 101^2, ZFM: max |u| inside %.3e at t = %.1f (paper < 3e-5), volume change %.3e at most "
+              "(paper < 8e-4); SLS-ZFM Hausdorff %.3f dx at most over %zu snapshots\n",
+              c.b.max_velocity_inside_final, c.b.t_final, c.b.volume_change_max, worst, c.times.size());
+  CHECK(c.b.volume_change_max < 8e-4);
+  CHECK(worst < 1.0);
+  CHECK(c.b.max_velocity_inside_final < 3e-5);
 }
 
 namespace {
