@@ -199,6 +199,9 @@ void ZfmSolid::update_stress(Body& b) {
       for (size_t n = 0; n < m.nodes(); ++n) b.nodal_stress[n][c] = nodal[n];
     }
   }
+  // The spread transfer takes its forces from the elements (force_spreading.hpp); the
+  // recovered nodal stress is then for the diagnostics and snapshots only.
+  if (settings_.transfer == "spread") return;
   Stopwatch sw(timings_.transfer);
   const Grid& g = grid_;
   CellStress& s = b.cell_stress;

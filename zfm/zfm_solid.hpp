@@ -119,8 +119,6 @@ class ZfmSolid final : public SolidModel {
 
   size_t bodies() const { return bodies_.size(); }
   const TriangleMesh& mesh(size_t k) const { return bodies_.at(k).mesh; }
-  /// Body k's stress at the cell centres (what the coupling force uses).
-  const CellStress& stress(size_t k) const { return bodies_.at(k).cell_stress; }
   /// Moves body k's nodes to X + d(X) (tests, restarts) and refreshes its fields.
   void set_displacement(size_t k, const std::function<std::array<double, 2>(double, double)>& d);
   const ZfmTimings& timings() const { return timings_; }
@@ -136,7 +134,7 @@ class ZfmSolid final : public SolidModel {
     double dt_prev = 0;
     double volume0 = 0;
     CellField phi_s;
-    CellStress cell_stress;
+    CellStress cell_stress;  ///< the recovered stress at the cells: the "stress" transfer's only
     std::vector<std::array<double, 4>> nodal_stress;  ///< xx, yy, xy, tt (ZZ recovered)
     /// Per cell (row by row), the element holding its centre and the barycentric
     /// coordinates there; element -1 outside the mesh.
