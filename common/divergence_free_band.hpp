@@ -1,15 +1,20 @@
 #pragma once
 /// \file divergence_free_band.hpp
-/// The velocity SLS moves its map with, made divergence-free in the first cells outside
-/// the solid.
+/// The velocity a solid moves with, made divergence-free in the first cells outside it:
+/// SLS's map (sls_solid.hpp) and ZFM's nodes (zfm_solid.hpp) both read the fluid's
+/// velocity extended across the interface, and both use this fit.
 ///
-/// Why: the map's Jacobian obeys d(det A^-1)/dt + u . grad(det A^-1) = -det A^-1 div u,
+/// Why (SLS): the map's Jacobian obeys d(det A^-1)/dt + u . grad(det A^-1) = -det A^-1 div u,
 /// so wherever the map is tracked its material volume follows the divergence of the
 /// velocity it moves with. Inside the solid that is the fluid's (cell averages of the MAC
 /// faces, whose node divergence vanishes with the fluid's); outside it is the linear
 /// extension along the normal, and where the two meet, under the sheared, converging
 /// flow along the elastic wall of the cavity, the node divergence was +0.024 / -0.020 at
 /// 51^2 and the wall's volume grew at first order in dx (sls_solid.hpp, README).
+/// Why (ZFM): the nodes near the surface read the same extension; its divergence
+/// compressed the elements there each step, the volume correction moved the nodes back,
+/// and the fluid kept flowing through the wall's surface (the cavity wall's creep;
+/// zfm_solid.hpp has the figures).
 ///
 /// What: a stream function psi at the grid nodes, the flux form of the MAC velocity
 ///   psi(i, j+1) - psi(i, j) =  r_i u(i, j) dy          (x-face (i, j))
