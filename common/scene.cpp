@@ -418,7 +418,7 @@ Scene read(const toml::table& root, const std::string& file) {
   if (!(sc.zfm.fold_stretch == 0 || (sc.zfm.fold_stretch > 1 && sc.zfm.fold_stretch < 100)))
     solid.fail("fold_stretch", "must be 0 (off) or in (1, 100): 100 stops the run (a torn solid)");
   sc.zfm.velocity_extension = solid.choice("velocity_extension", {"interface", "core"}, "interface");
-  sc.zfm.transfer = solid.choice("transfer", {"stress", "spread"}, "stress");
+  sc.zfm.transfer = solid.choice("transfer", {"stress", "spread"}, "spread");
   for (Section& b : solid.table_array("bodies", sc.solid_backend != "none")) {
     SolidBodySpec body;
     body.name = b.string("name", "solid" + std::to_string(sc.solid_bodies.size()));
@@ -433,9 +433,18 @@ Scene read(const toml::table& root, const std::string& file) {
     body.tracked_outside = b.number("tracked_outside", 0.7);
     if (!(body.tracked_outside >= 0 && body.tracked_outside <= 0.5 * body.band_cells))
       b.fail("tracked_outside", "must be in [0, band_cells / 2] (cells outside the interface)");
-    body.divergence_free_outside = b.number("divergence_free_outside", 5.0);
-    if (!(body.divergence_free_outside == 0 ||
-          (body.divergence_free_outside >= 1 && body.divergence_free_outside <= body.band_cells)))
+    // The fit must stay inside the band the velocity is extended over: SLS's band_cells,
+    // ZFM's 3 cells (fitted 3 or 5 cells out, ZFM's nodes read the fluid's shear beyond the
+    // extension and the cavity wall crept). ZFM fits by default with the spread transfer;
+    // with the stress transfer, the paper's ZFM, it does not (zfm_solid.hpp).
+    const bool zfm = sc.solid_backend == "zfm";
+    const double fit_default = !zfm ? 5.0 : sc.zfm.transfer == "spread" ? 2.0 : 0.0;
+    body.divergence_free_outside = b.number("divergence_free_outside", fit_default);
+    if (zfm && !(body.divergence_free_outside == 0 ||
+                 (body.divergence_free_outside >= 1 && body.divergence_free_outside <= 2)))
+      b.fail("divergence_free_outside", "must be 0 (off) or in [1, 2] with zfm (cells outside the interface)");
+    if (!zfm && !(body.divergence_free_outside == 0 ||
+                  (body.divergence_free_outside >= 1 && body.divergence_free_outside <= body.band_cells)))
       b.fail("divergence_free_outside", "must be 0 (off) or in [1, band_cells] (cells outside the interface)");
     body.density = fluid_density_inside(sc, *body.region);
     b.finish();

@@ -53,8 +53,10 @@ struct SolidBodySpec {
   /// outside keep their advected map (0: from the interface, the paper's rule;
   /// sls_solid.hpp has the measurements)
   double tracked_outside = 0.7;
-  /// SLS: in the cells with 0 <= phi_s < this * dx the map moves with the divergence-free
-  /// fit of the extended velocity (sls/divergence_free_band.hpp; 0: the extension itself)
+  /// In the cells with 0 <= phi_s < this * dx the solid moves with the divergence-free fit
+  /// of its extended velocity (divergence_free_band.hpp; 0: the extension itself): SLS's
+  /// map (default 5), ZFM's nodes (at most 2: ZFM extends its velocity 3 cells; default 2
+  /// with solid.transfer = "spread", 0 with "stress")
   double divergence_free_outside = 5.0;
 };
 
@@ -128,11 +130,11 @@ struct Scene {
     /// chi = 1 (phi_s < -eps), past the smeared mixture zone; zfm_solid.hpp has the
     /// measured trade-off
     std::string velocity_extension = "interface";
-    /// How the solid's stress reaches the fluid: "stress", the recovered nodal stress
-    /// sampled at the cells and taken through div(chi sigma) (solid_coupling.hpp, the
-    /// paper's), or "spread", the elements' nodal forces spread with the weights of the
-    /// node velocity's interpolation, its adjoint (force_spreading.hpp)
-    std::string transfer = "stress";
+    /// How the solid's stress reaches the fluid: "spread" (default), the elements' nodal
+    /// forces spread with the weights of the node velocity's interpolation, its adjoint
+    /// (force_spreading.hpp), or "stress", the paper's: the recovered nodal stress sampled
+    /// at the cells and taken through div(chi sigma) (solid_coupling.hpp)
+    std::string transfer = "spread";
   } zfm;
   std::vector<ReferenceProfile> references;
 };

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "divergence_free_band.hpp"
 #include "force_spreading.hpp"
 #include "mesh_generation.hpp"
 #include "phase_timer.hpp"
@@ -287,6 +288,8 @@ void ZfmSolid::advance(const FluidState& state, double dt) {
       const int sweeps = 16 + static_cast<int>(std::ceil(2 * shift / grid_.min_spacing()));
       tools_.extend(from, ue, band, sweeps, true);
       tools_.extend(from, ve, band, sweeps, true);
+      if (b.spec.divergence_free_outside > 0)
+        make_band_divergence_free(grid_, bc_, state.velocity, from, b.spec.divergence_free_outside, ue, ve);
       std::vector<Point2> velocity(m.nodes());
       auto constrained = [&](size_t n, Point2 u) {
         auto fixed = held(m.side[n]);
