@@ -47,13 +47,13 @@ TEST_CASE("SLS and ZFM on the Couette sandwich: interfaces within 1 dx, velociti
   CHECK_THROWS_AS(compare_runs(dir + "/sls.h5", dir + "/missing.h5", {}), std::exception);
 }
 
-TEST_CASE("Elastic-wall cavity, 101^2: ZFM's volume change and interface within 1 dx of SLS's, and the paper's "
-          "steady state (it does not hold yet)",
+TEST_CASE("Elastic-wall cavity, 101^2: ZFM's steady state, volume change and interface within 1 dx of SLS's",
           "[zfm][long]") {
   // Issue 5's cavity test: the scene as it is (both back-ends' defaults), to t = 69.6.
   // SLS's own figures are tests/test_sls.cpp's; here SLS gives the interface to compare with.
-  // Measured (11 minutes): max |u| inside 8.994e-5, volume change 9.8e-12 at most,
-  // Hausdorff 0.413 dx at most over the 8 snapshots; the last check fails (README, "ZFM back-end").
+  // Measured (6.5 minutes): max |u| inside 9.996e-6, volume change 7.7e-13 at most,
+  // Hausdorff 0.121 dx at most over the 8 snapshots (README, "ZFM back-end"). With the
+  // paper's stress transfer and no fit, the release before: 8.994e-5, failing the first.
   std::string dir = test::scratch_dir("cavity_pair");
   for (const char* backend : {"sls", "zfm"})
     REQUIRE(cli_main({"run", test::scene_path("cavity_elastic_wall"), "--solid", backend, "--out",

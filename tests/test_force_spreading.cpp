@@ -163,12 +163,3 @@ TEST_CASE("ZFM force spreading: the adjoint of the node velocity's interpolation
     CHECK(std::fabs(nodes - faces) < 1e-12 * size);
   }
 }
-
-TEST_CASE("ZFM with the spread transfer: the Couette sandwich within 2 % of V at 64 cells", "[zfm]") {
-  // The same bound as the stress transfer's (test_zfm.cpp), in a coupled run.
-  auto e = test::couette_errors(64, "zfm", 0.5, {"solid.transfer=\"spread\""});
-  std::printf("Couette sandwich (ZFM, spread), 64 cells: |u - u_exact|max / V = %.4f at t = 4, %.4f at t = 4.8\n", e[0],
-              e[1]);
-  CHECK(e[0] <= 0.02);
-  CHECK(e[1] <= 0.02);
-}

@@ -110,6 +110,19 @@ TEST_CASE("Overrides set any key, and bad overrides are named", "[scene]") {
   CHECK(error_of(with_body, {"solid.bodies.0.divergence_free_outside=0"}).empty());
   CHECK(std::regex_search(error_of(with_body, {"solid.bodies.0.divergence_free_outside=0.5"}),
                           std::regex(R"(solid\.bodies\.0\.divergence_free_outside: must be 0 \(off\) or in \[1, band_cells\])")));
+  // The fit's default per back-end: SLS 5 cells; ZFM 2 with the spread transfer (its
+  // default), none with the paper's stress transfer; ZFM accepts at most 2 (it extends
+  // its velocity 3 cells).
+  auto fit = [&](const std::vector<std::string>& sets) {
+    return parse_scene(with_body, "good.toml", sets).solid_bodies.at(0).divergence_free_outside;
+  };
+  CHECK(fit({}) == 5.0);
+  CHECK(fit({"solid.backend=zfm"}) == 2.0);
+  CHECK(parse_scene(with_body, "good.toml", {"solid.backend=zfm"}).zfm.transfer == "spread");
+  CHECK(fit({"solid.backend=zfm", "solid.transfer=\"stress\""}) == 0.0);
+  CHECK(fit({"solid.backend=zfm", "solid.bodies.0.divergence_free_outside=1"}) == 1.0);
+  CHECK(std::regex_search(error_of(with_body, {"solid.backend=zfm", "solid.bodies.0.divergence_free_outside=3"}),
+                          std::regex(R"(solid\.bodies\.0\.divergence_free_outside: must be 0 \(off\) or in \[1, 2\] with zfm)")));
 }
 
 TEST_CASE("Stokes without a step size is refused with the reason", "[scene]") {

@@ -8,6 +8,7 @@
 #include "mesh_generation.hpp"
 #include "patch_recovery.hpp"
 #include "solid_coupling.hpp"
+#include "simulation.hpp"
 #include "solid_factory.hpp"
 #include "test_support.hpp"
 #include "volume_correction.hpp"
@@ -248,6 +249,37 @@ TEST_CASE("ZFM Couette sandwich: within 2 % of V at 64 cells", "[zfm]") {
   std::printf("Couette sandwich (ZFM), 64 cells: |u - u_exact|max / V = %.4f at t = 4, %.4f at t = 4.8\n", e64[0], e64[1]);
   CHECK(e64[0] <= 0.02);
   CHECK(e64[1] <= 0.02);
+}
+
+TEST_CASE("ZFM with the paper's stress transfer: the Couette sandwich within 2 % of V at 64 cells", "[zfm]") {
+  // The default is the spread transfer with the divergence-free fit; the paper's path
+  // keeps the same bound.
+  auto e = test::couette_errors(64, "zfm", 0.5, {"solid.transfer=\"stress\""});
+  std::printf("Couette sandwich (ZFM, stress), 64 cells: |u - u_exact|max / V = %.4f at t = 4, %.4f at t = 4.8\n", e[0],
+              e[1]);
+  CHECK(e[0] <= 0.02);
+  CHECK(e[1] <= 0.02);
+}
+
+TEST_CASE("ZFM elastic-wall cavity, 33^2 to t = 40: the divergence-free fit of the node velocity slows the wall's creep",
+          "[zfm]") {
+  // zfm_solid.hpp: fitted (the default, 2 cells) the nodes' velocity is divergence-free
+  // where they read the extension, and the volume correction no longer cancels a flow
+  // through the surface each step. Measured: max |u| in the wall at t = 40 3.86e-5 with
+  // the fit, 6.69e-5 without (4.9e-4 with the stress transfer); at 101^2 and t = 69.6,
+  // 1.0e-5 against 4.6e-5 (README, "ZFM back-end").
+  auto final_creep = [](const std::string& fit) {
+    Scene sc = test::scene("cavity_elastic_wall", {"grid.nx=33", "grid.ny=33", "time.end=40", "solid.backend=zfm",
+                                                   "solid.bodies.0.divergence_free_outside=" + fit});
+    Simulation sim(sc, make_solid(sc));
+    StepRecord r;
+    while (sim.time() < sc.t_end - 1e-9) r = sim.step(sim.next_dt());
+    return r.solid_at(SolidColumn::max_velocity_inside);
+  };
+  double fitted = final_creep("2"), unfitted = final_creep("0");
+  std::printf("cavity 33^2, ZFM: max |u| in the wall at t = 40: %.3e with the fit, %.3e without\n", fitted, unfitted);
+  CHECK(fitted < 5e-5);
+  CHECK(fitted < 0.7 * unfitted);
 }
 
 TEST_CASE("ZFM Couette sandwich: order >= 0.9 from 64 to 128 cells", "[zfm][long]") {

@@ -13,7 +13,11 @@
 ///                      past the smeared zone; measured below): the velocity gradient jumps
 ///                      at the interface, and interpolating across the kink would shear
 ///                      the outermost element layer by O(1) (the Couette sandwich's
-///                      error at 64 cells fell from 0.31 % to 0.19 % of V). Bilinear is
+///                      error at 64 cells fell from 0.31 % to 0.19 % of V). In the
+///                      cells up to divergence_free_outside (a body key, default 2
+///                      with the spread transfer) outside, the extension is replaced by
+///                      its divergence-free fit (divergence_free_band.hpp; measured
+///                      below). Bilinear is
 ///                      exact for linear fields and reads odd wall ghosts, so nodes on
 ///                      a no-slip wall stay; a smoothed delta kernel would blur both
 ///                      the kink and the wall. Second-order Adams-Bashforth in time,
@@ -48,11 +52,26 @@
 ///                      recovered boundary values) left the steady Couette layer
 ///                      fluctuating at 1e-4 inside instead of settling; then the coupling acceleration (1/rho) div(chi
 ///                      sigma) of common/solid_coupling.hpp, the same kernel as SLS,
-///                      with chi = 1 - H(phi_s) from the mesh's signed distance.
-///                      With solid.transfer = "spread" the elements' nodal forces
-///                      are spread instead, with the interpolation's weights, its
-///                      adjoint (force_spreading.hpp; measured in README "ZFM back-end":
-///                      the cavity wall's creep halves, 9.0e-5 -> 4.6e-5 at 101^2).
+///                      with chi = 1 - H(phi_s) from the mesh's signed distance: the
+///                      paper's transfer, solid.transfer = "stress". By default
+///                      ("spread") the elements' nodal forces are spread instead, with
+///                      the interpolation's weights, its adjoint (force_spreading.hpp).
+/// The defaults, and why (the elastic-wall cavity, max |u| in the wall at t = 69.6; the
+/// paper's steady state asks < 3e-5 at 101^2):
+///   transfer, fit          51^2      101^2     largest displacement, t = 60 -> 69.6
+///   stress, none (paper)   1.01e-4   9.0e-5    +3.8e-4 (51^2)
+///   spread, none           4.2e-5    4.6e-5    +1.7e-4 (51^2)
+///   stress, 2 cells        4.0e-5              +8.1e-5 (51^2)
+///   spread, 2 cells        4.5e-6    1.0e-5    -7e-6 (51^2), +2.8e-5 (101^2)
+///   spread, 1 cell         4.7e-6              -9e-6 (51^2)
+///   spread, 3 or 5 cells   1.4e-4, 4.8e-4      +1.9e-3, +4.8e-3 (51^2): the fit reaches
+///                                              past the 3-cell extension into the shear
+/// Without the fit, the nodes near the surface read the extension's divergence: each step
+/// it compressed or dilated the elements there, the volume correction moved the nodes
+/// back (by the equivalent of 5.4e-5 in velocity at 51^2 after t = 40, more than max |u|
+/// in the wall), and the fluid flowed through the surface unresisted. With the fit that
+/// correction is 5.6e-6. The paper's stress transfer with the fit lost the coarse droplet
+/// at its pinch-off (a re-mesh at 62.66 us), so it keeps no fit by default.
 /// phi_s is the distance to the mesh's interface edges (boundary edges not on a domain
 /// side), exact within a band of 2 eps + 4 dx and clamped beyond it; it is negative at
 /// the cell centres that lie in a triangle. Periodic sides are handled by images.
