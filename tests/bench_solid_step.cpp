@@ -7,8 +7,9 @@
 //
 // Each row reports the step's phase split (ms per step: "solid" is the solid's advance,
 // "coupling" its force on the fluid) and each back-end's own split. ZFM: node velocity
-// interpolation, volume correction, quality check, FE stress, ZZ recovery, transfer to
-// the grid (signed distance and stress at the cells). SLS: velocity extension, its
+// interpolation (with its divergence-free fit), volume correction, quality check, FE
+// stress, ZZ recovery, transfer to the grid (the signed distance, and with the stress
+// transfer the stress at the cells; the spread transfer's forces are in "coupling"). SLS: velocity extension, its
 // divergence-free fit, map advection (WENO5, RK3), map extension, the new phi_s
 // (interpolation and re-initialization), and the stress (in the coupling phase). All
 // rows step with dt = 1.4 / n, just under the eq. (29) elastic bound. The SLS share of
