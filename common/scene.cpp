@@ -439,13 +439,12 @@ Scene read(const toml::table& root, const std::string& file) {
     // with the stress transfer, the paper's ZFM, it does not (zfm_solid.hpp).
     const bool zfm = sc.solid_backend == "zfm";
     const double fit_default = !zfm ? 5.0 : sc.zfm.transfer == "spread" ? 2.0 : 0.0;
+    const double fit_max = zfm ? 2.0 : body.band_cells;
     body.divergence_free_outside = b.number("divergence_free_outside", fit_default);
-    if (zfm && !(body.divergence_free_outside == 0 ||
-                 (body.divergence_free_outside >= 1 && body.divergence_free_outside <= 2)))
-      b.fail("divergence_free_outside", "must be 0 (off) or in [1, 2] with zfm (cells outside the interface)");
-    if (!zfm && !(body.divergence_free_outside == 0 ||
-                  (body.divergence_free_outside >= 1 && body.divergence_free_outside <= body.band_cells)))
-      b.fail("divergence_free_outside", "must be 0 (off) or in [1, band_cells] (cells outside the interface)");
+    if (!(body.divergence_free_outside == 0 ||
+          (body.divergence_free_outside >= 1 && body.divergence_free_outside <= fit_max)))
+      b.fail("divergence_free_outside", std::string("must be 0 (off) or in ") + (zfm ? "[1, 2] with zfm" : "[1, band_cells]") +
+                                            " (cells outside the interface)");
     body.density = fluid_density_inside(sc, *body.region);
     b.finish();
     sc.solid_bodies.push_back(std::move(body));
