@@ -65,13 +65,16 @@
 /// the map moves with the divergence-free fit of the extended velocity: a stream function
 /// at the nodes fitted to the fluid's faces inside and the extension's outside
 /// (divergence_free_band.hpp). It is exact for rigid motion. Measured, with it (without):
-///   cavity, volume change: 51^2 +0.011 % (+0.164 %), 101^2 +0.0061 % (+0.089 %);
-///     max |u| inside at t = 69.6 2.2e-6 (2.8e-5), 9.8e-7 (3.3e-6);
+///   cavity, volume change: 51^2 +0.011 % (+0.164 %), 101^2 +0.0064 % (+0.089 %);
+///     max |u| inside at t = 69.6 2.2e-6 (2.8e-5), 1.0e-6 (3.3e-6);
 ///   rigid rotation, max |sigma| / mu_s: 0.110 (0.082) at 32^2, 0.016 (0.019) at 64^2;
 ///   the soft disk in shear, 64 x 32: a stretch of 3 at t = 2.48 (2.14; simple shear
-///     predicts 2.7) with the volume -0.09 % (+0.50 %), but the run stops at t = 3.3 (it
+///     predicts 2.7) with the volume -0.09 % (+0.50 %), but the run stopped at t = 3.3 (it
 ///     completed, +4.3 %): the disk is a ribbon two to five cells thick by then and its
-///     tips tear the map. At 128 x 64: 3 at t = 2.59, -0.09 %; torn at t = 3.8 (3.1).
+///     tips tore the map. At 128 x 64: 3 at t = 2.59, -0.09 %; torn at t = 3.8 (3.1).
+///     Both complete since a cell outside may come nearer by at most the solid's motion
+///     plus a quarter cell a step, not a whole one (advance() says why): 64 x 32 +3.2 %
+///     at most, 128 x 64 0.39 %.
 /// It costs a CHOLMOD factorization of the band's nodes per step (101^2 cavity: the solid
 /// phase 35.0 against 31.9 ms a step).
 ///
