@@ -417,7 +417,9 @@ Scene read(const toml::table& root, const std::string& file) {
   sc.zfm.fold_stretch = solid.number("fold_stretch", 20.0);
   if (!(sc.zfm.fold_stretch == 0 || (sc.zfm.fold_stretch > 1 && sc.zfm.fold_stretch < 100)))
     solid.fail("fold_stretch", "must be 0 (off) or in (1, 100): 100 stops the run (a torn solid)");
-  sc.zfm.velocity_extension = solid.choice("velocity_extension", {"interface", "core"}, "interface");
+  if (solid.has("velocity_extension"))
+    solid.fail("velocity_extension", "is gone: ZFM's boundary nodes read the velocity extended from phi_s < 0, as "
+                                     "\"interface\" did; \"core\" let the stiff wall's vibration grow (zfm_solid.hpp)");
   sc.zfm.transfer = solid.choice("transfer", {"stress", "spread"}, "spread");
   for (Section& b : solid.table_array("bodies", sc.solid_backend != "none")) {
     SolidBodySpec body;

@@ -125,11 +125,6 @@ struct Scene {
     /// stretched more than this against its transferred reference (the old mesh folded) are
     /// smoothed (smooth_folded_reference, mesh_generation.hpp); 0: never
     double fold_stretch = 20.0;
-    /// Where the boundary nodes' velocity is extrapolated from (linearly along the normal):
-    /// "interface", the cells inside the solid (phi_s < 0), or "core", the cells where
-    /// chi = 1 (phi_s < -eps), past the smeared mixture zone; zfm_solid.hpp has the
-    /// measured trade-off
-    std::string velocity_extension = "interface";
     /// How the solid's stress reaches the fluid: "spread" (default), the elements' nodal
     /// forces spread with the weights of the node velocity's interpolation, its adjoint
     /// (force_spreading.hpp), or "stress", the paper's: the recovered nodal stress sampled

@@ -101,6 +101,8 @@ TEST_CASE("Overrides set any key, and bad overrides are named", "[scene]") {
   CHECK(std::regex_search(error_of(base_scene, {"solid.fold_stretch=0.5"}), std::regex(R"(solid\.fold_stretch: must be 0 \(off\) or in \(1, 100\))")));
   CHECK(parse_scene(base_scene, "good.toml", {"solid.transfer=\"spread\""}).zfm.transfer == "spread");
   CHECK(std::regex_search(error_of(base_scene, {"solid.transfer=nodes"}), std::regex(R"(solid\.transfer: .*valid: stress, spread)")));
+  CHECK(std::regex_search(error_of(base_scene, {"solid.velocity_extension=\"core\""}),
+                          std::regex(R"(bad\.toml \(--set\): solid\.velocity_extension: is gone)")));
   const std::string with_body = base_scene + "[solid]\nbackend = \"sls\"\n[[solid.bodies]]\n"
                                              "region = { type = \"disk\", center = [0.5, 0.5], radius = 0.2 }\n"
                                              "shear_modulus = 1.0\n";

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -273,23 +272,15 @@ void ZfmSolid::advance(const FluidState& state, double dt) {
     TriangleMesh& m = b.mesh;
     {
       Stopwatch sw(timings_.interpolation);
-      // The solid side's velocity, extended across the interface (solid.velocity_extension):
-      // the velocity gradient jumps there (the solid carries part of the shear), and
-      // interpolating across that kink would shear the outermost element layer by O(1).
+      // The solid side's velocity, extended across the interface: the velocity gradient
+      // jumps there (the solid carries part of the shear), and interpolating across that
+      // kink would shear the outermost element layer by O(1).
       CellField ue = uc, ve = vc;
-      const double shift = settings_.velocity_extension == "core" ? eps_ : 0.0;
-      std::optional<CellField> core;  // phi_s + eps: "inside" is where chi = 1
-      if (shift > 0) {
-        core = b.phi_s;
-        for_each_cell(grid_, [&](int i, int j) { (*core)(i, j) += shift; });
-      }
-      const CellField& from = core ? *core : b.phi_s;
-      const double band = 3 * std::max(grid_.dx, grid_.dy) + shift;
-      const int sweeps = 16 + static_cast<int>(std::ceil(2 * shift / grid_.min_spacing()));
-      tools_.extend(from, ue, band, sweeps, true);
-      tools_.extend(from, ve, band, sweeps, true);
+      const double band = 3 * std::max(grid_.dx, grid_.dy);
+      tools_.extend(b.phi_s, ue, band, 16, true);
+      tools_.extend(b.phi_s, ve, band, 16, true);
       if (b.spec.divergence_free_outside > 0)
-        make_band_divergence_free(grid_, bc_, state.velocity, from, b.spec.divergence_free_outside, ue, ve);
+        make_band_divergence_free(grid_, bc_, state.velocity, b.phi_s, b.spec.divergence_free_outside, ue, ve);
       std::vector<Point2> velocity(m.nodes());
       auto constrained = [&](size_t n, Point2 u) {
         auto fixed = held(m.side[n]);

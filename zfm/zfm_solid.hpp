@@ -8,9 +8,8 @@
 /// current node positions x and the reference ones X. A step:
 ///   interpolation      node velocity by bilinear interpolation of the cell-centred
 ///                      velocity (face averages) of the solid side, extended linearly
-///                      (Aslam 2004) over 3 cells outside (solid.velocity_extension:
-///                      "interface" extends from phi_s < 0, "core" from phi_s < -eps,
-///                      past the smeared zone; measured below): the velocity gradient jumps
+///                      (Aslam 2004) from phi_s < 0 over 3 cells outside (measured
+///                      below): the velocity gradient jumps
 ///                      at the interface, and interpolating across the kink would shear
 ///                      the outermost element layer by O(1) (the Couette sandwich's
 ///                      error at 64 cells fell from 0.31 % to 0.19 % of V). In the
@@ -76,16 +75,24 @@
 /// side), exact within a band of 2 eps + 4 dx and clamped beyond it; it is negative at
 /// the cell centres that lie in a triangle. Periodic sides are handled by images.
 ///
-/// solid.velocity_extension, measured with mesh_size 1 (33^2 cavity wall stepped at 0.9 of
-/// eq. (29), t = 3; rigid rotation of a disk, one turn, max |sigma| / mu_s). The linear extension takes
-/// its normal slope from the solid side only (level_set.hpp); before, the slope read the
-/// fluid beyond the kink, the default's wall crept (ratio 6.2) and "core" was needed:
-///                      interface (default)        core
+/// Where the extension starts, measured with mesh_size 1 (33^2 cavity wall stepped at 0.9
+/// of eq. (29), t = 3; rigid rotation of a disk, one turn, max |sigma| / mu_s). The linear
+/// extension takes its normal slope from the solid side only (level_set.hpp); before, the
+/// slope read the fluid beyond the kink, the wall crept (ratio 6.2), and an extension from
+/// phi_s < -eps, past the smeared zone ("core"), was offered:
+///                      from phi_s < 0             from phi_s < -eps ("core")
 ///   wall mu_s = 2, 20  1.63e-2, 1.64e-3:          1.54e-2, 1.67e-3: ratio 9.26
 ///                      ratio 9.96                 (SLS: 1.47e-2, 1.47e-3)
 ///   wall mu_s = 200    grows from t = 2           blows up at t = 2.31 (a re-mesh
 ///                      (1.6e-4 to 5.1e-4 by t = 5) finds crushed elements)
 ///   rotation 32/64/128 2.7e-2, 4.5e-3, 1.4e-3     1.1e-1, 2.6e-2, 6.0e-3
+/// "core" is gone: with the spread transfer and the divergence-free fit (the defaults) the
+/// wall with mu_s = 200 at 51^2 vibrated from t = 1, its max |u| inside growing about
+/// 2-fold every 0.33 time units (1.3e-2 at t = 1, 0.26 at 2.66, 4.1 at 4), until a
+/// re-mesh stopped it at t = 7.04. With the earlier defaults it stopped the 51^2
+/// elastic-wall cavity (t = 24.2 with the stress transfer, 38.7 with the spread one and no
+/// fit). Not tested, a likely cause: the nodes read velocities extrapolated from deeper in
+/// than the cells their forces are spread to, so the pair is further from adjoint.
 /// A constant extension (as SLS extended its velocity before) was tried: it lags the boundary
 /// nodes of a rotating disk by O(dx) (max |sigma| / mu_s = 11.6 at 64^2).
 ///
