@@ -175,11 +175,41 @@ double thin_layer_error(const std::string& backend, int cells, int thick) {
   return worst;
 }
 
+TEST_CASE("Extreme deformation: the soft disk in shear, 64 x 32, reaches t = 4 stretched as simple shear does, for either back-end",
+          "[stability]") {
+  // data/scenes/disk_soft_shear.toml: mu_s = mu_f / 100, so the disk deforms nearly as
+  // the fluid does, and simple shear to gamma = 4 stretches it by 4.2. By t = 3.3 it is a
+  // ribbon two to five cells thick; SLS's map tore at its tips there until a cell outside
+  // was let come nearer the solid by a quarter cell a step, not a whole one
+  // (sls_solid.cpp). Measured: stretch at t = 4 SLS 4.90, ZFM 5.02. Volume drift is in
+  // data/gates/stability.toml (SLS +3.2 %, over its 1 % gate; ZFM 1e-11).
+  for (const std::string backend : {"sls", "zfm"}) {
+    Scene sc = test::scene("disk_soft_shear", {"grid.nx=64", "grid.ny=32", "output.interval=0", "solid.backend=" + backend});
+    Simulation sim(sc, make_solid(sc));
+    bool completed = true;
+    while (sim.time() < sc.t_end - 1e-9) {
+      StepRecord r = sim.step(sim.next_dt());
+      if (!std::isfinite(r.max_velocity) || r.max_velocity > sc.max_velocity) {
+        completed = false;
+        std::printf("soft disk %s: stopped at t = %.2f (max |u| = %.3g)\n", backend.c_str(), r.t, r.max_velocity);
+        break;
+      }
+    }
+    const double stretch = sim.solid().diagnostics(false).max_stretch;
+    std::printf("soft disk %s, 64 x 32: t = %.2f, largest stretch %.3f (simple shear: 4.2)\n", backend.c_str(),
+                sim.time(), stretch);
+    INFO(backend);
+    CHECK(completed);
+    CHECK(stretch >= 3.0);
+    CHECK(stretch <= 6.0);
+  }
+}
+
 TEST_CASE("Thin solids: the Couette sandwich with a layer 2, 4 and 8 cells thick", "[stability]") {
   // 32 cells across. The interface is smeared over 2 eps = 3 cells, so a layer of 2 cells
   // is all mixture zone: its error, relative to what the solid changes in the flow, is
-  // the largest, and falls as the layer thickens (measured: SLS 0.086, 0.049, 0.030;
-  // ZFM 0.169, 0.094, 0.045).
+  // the largest, and falls as the layer thickens (measured: SLS 0.100, 0.056, 0.033;
+  // ZFM 0.045, 0.027, 0.018).
   const int cells = 32;
   for (const std::string backend : {"sls", "zfm"}) {
     std::array<double, 3> e{};
