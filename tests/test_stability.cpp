@@ -6,6 +6,7 @@
 // the fluid's shear, which does not depend on mu_s once the wall is stiff, so its
 // displacement scales like 1 / mu_s. Both back-ends must show it at 33^2; ZFM at 51^2
 // to t = 10 is the long test below (x 1000 is in data/gates/stability.toml).
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
@@ -313,19 +314,32 @@ TEST_CASE("The droplet case, coarse: both back-ends complete and agree (the curv
     return c;
   };
   Curve sls = run("sls"), zfm = run("zfm");
-  double worst = 0;
+  // Until 55 us the two runs differ only by their solids; at about 58 us the draining neck
+  // pinches off onto the sphere's top, and the max velocity's spikes there move with the
+  // time step by as much as with the back-end (README, "Stability and the droplet case").
+  const double before_pinch_off = 55.0;
+  double worst = 0, worst_before = 0, worst_t = 0, worst_sls = 0, worst_zfm = 0;
   for (size_t k = 0, m = 0; k < sls.t.size(); ++k) {
     while (m + 1 < zfm.t.size() && zfm.t[m + 1] < sls.t[k]) ++m;
     if (m + 1 >= zfm.t.size()) break;
     double a = (sls.t[k] - zfm.t[m]) / (zfm.t[m + 1] - zfm.t[m]);
     double uz = (1 - a) * zfm.umax[m] + a * zfm.umax[m + 1];
-    worst = std::max(worst, std::fabs(sls.umax[k] - uz) / std::max(sls.umax[k], uz));
+    double gap = std::fabs(sls.umax[k] - uz) / std::max(sls.umax[k], uz);
+    if (sls.t[k] <= before_pinch_off) worst_before = std::max(worst_before, gap);
+    if (gap <= worst) continue;
+    worst = gap;
+    worst_t = sls.t[k];
+    worst_sls = sls.umax[k];
+    worst_zfm = uz;
   }
-  std::printf("droplet, coarse: sphere volume change SLS %.3e, ZFM %.3e; max-velocity curves differ by up to %.1f %%\n",
-              sls.volume_change, zfm.volume_change, 100 * worst);
+  std::printf("droplet, coarse: sphere volume change SLS %.3e, ZFM %.3e; max-velocity curves differ by %.1f %% to "
+              "%.0f us, by up to %.1f %% over the run (at %.2f us: SLS %.2f, ZFM %.2f m/s)\n",
+              sls.volume_change, zfm.volume_change, 100 * worst_before, before_pinch_off, 100 * worst, worst_t, worst_sls,
+              worst_zfm);
   CHECK(sls.completed);
   CHECK(zfm.completed);
   CHECK(sls.volume_change < 1e-2);
   CHECK(zfm.volume_change < 1e-2);
+  CHECK(worst_before <= 0.1);
   CHECK(worst <= 0.1);
 }
