@@ -121,7 +121,8 @@ void make_band_divergence_free(const Grid& g, const BoundaryConditions& bc, cons
   a.setFromTriplets(t.begin(), t.end());
   use_one_library_thread();
   Eigen::CholmodSupernodalLLT<SparseMatrix> llt(a);
-  if (llt.info() != Eigen::Success) throw std::runtime_error("divergence-free band: CHOLMOD could not factor the fit's graph Laplacian");
+  if (llt.info() != Eigen::Success)
+    throw std::runtime_error("divergence-free band: CHOLMOD could not factor the fit's graph Laplacian");
   const Vector psi = llt.solve(rhs);
 
   auto xface_velocity = [&](int i, int j) {

@@ -9,9 +9,9 @@
 ///   interpolation      node velocity by bilinear interpolation of the cell-centred
 ///                      velocity (face averages) of the solid side, extended linearly
 ///                      (Aslam 2004) from phi_s < 0 over 3 cells outside (measured
-///                      below): the velocity gradient jumps
-///                      at the interface, and interpolating across the kink would shear
-///                      the outermost element layer by O(1) (the Couette sandwich's
+///                      below): the velocity gradient jumps at the interface, and
+///                      interpolating across the kink would shear the outermost
+///                      element layer by O(1) (the Couette sandwich's
 ///                      error at 64 cells fell from 0.31 % to 0.19 % of V). In the
 ///                      cells up to divergence_free_outside (a body key, default 2
 ///                      with the spread transfer) outside, the extension is replaced by
