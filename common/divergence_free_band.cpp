@@ -63,6 +63,14 @@ void make_band_divergence_free(const Grid& g, const BoundaryConditions& bc, cons
   };
   // An x-face on the axis is a boundary face: only its weight needs r > 0 there.
   auto r_xface = [&](int i) { return g.axisymmetric() ? std::max(g.x_node(i), 0.5 * g.dx) : 1.0; };
+  // A face carries the fluid's velocity if a cell beside it is inside, or if it lies on
+  // the axis (u_r = 0 by symmetry, for any field); a wall's face beside a cell outside is
+  // fitted to the extension (the header says why).
+  const bool axis_left = bc.side(Side::left).kind == BoundaryKind::axis;
+  auto xface_fixed = [&](int i, int j) {
+    return inside(i - 1, j) || inside(i, j) || (axis_left && i == 0 && !bc.periodic_x());
+  };
+  auto yface_fixed = [&](int i, int j) { return inside(i, j - 1) || inside(i, j); };
 
   std::vector<char> seen_x(static_cast<size_t>(g.nx + 1) * g.ny, 0), seen_y(static_cast<size_t>(g.nx) * (g.ny + 1), 0);
   std::vector<Edge> edges;
@@ -72,9 +80,11 @@ void make_band_divergence_free(const Grid& g, const BoundaryConditions& bc, cons
     if (s) return;
     s = 1;
     double r = r_xface(i), w = 1.0 / (r * g.dy * r * g.dy), u;
-    if (index.xface_on_boundary(i) || inside(i - 1, j) || inside(i, j)) {
+    if (xface_fixed(i, j)) {
       u = fluid.u(iw, j);
       w *= fixed_weight;
+    } else if (index.xface_on_boundary(i)) {
+      u = uc(i == 0 ? 0 : g.nx - 1, j);
     } else {
       u = 0.5 * (uc(index.wrap_x(i - 1), j) + uc(index.wrap_x(i), j));
     }
@@ -86,9 +96,11 @@ void make_band_divergence_free(const Grid& g, const BoundaryConditions& bc, cons
     if (s) return;
     s = 1;
     double r = g.radius(g.x_cell(i)), w = 1.0 / (r * g.dx * r * g.dx), v;
-    if (index.yface_on_boundary(j) || inside(i, j - 1) || inside(i, j)) {
+    if (yface_fixed(i, j)) {
       v = fluid.v(i, jw);
       w *= fixed_weight;
+    } else if (index.yface_on_boundary(j)) {
+      v = vc(i, j == 0 ? 0 : g.ny - 1);
     } else {
       v = 0.5 * (vc(i, index.wrap_y(j - 1)) + vc(i, index.wrap_y(j)));
     }
@@ -126,11 +138,11 @@ void make_band_divergence_free(const Grid& g, const BoundaryConditions& bc, cons
   const Vector psi = llt.solve(rhs);
 
   auto xface_velocity = [&](int i, int j) {
-    if (index.xface_on_boundary(i)) return fluid.u(i, j);
+    if (index.xface_on_boundary(i) && xface_fixed(i, j)) return fluid.u(i, j);
     return (psi[index.node_if_any(i, j + 1)] - psi[index.node_if_any(i, j)]) / (g.radius(g.x_node(i)) * g.dy);
   };
   auto yface_velocity = [&](int i, int j) {
-    if (index.yface_on_boundary(j)) return fluid.v(i, j);
+    if (index.yface_on_boundary(j) && yface_fixed(i, j)) return fluid.v(i, j);
     return -(psi[index.node_if_any(i + 1, j)] - psi[index.node_if_any(i, j)]) / (g.radius(g.x_cell(i)) * g.dx);
   };
   for_each_cell(g, [&](int i, int j) {

@@ -22,9 +22,14 @@
 /// (r = 1 planar; the Stokes stream function axisymmetric), fitted in least squares, in
 /// velocity units, over the faces of the cells within `outside` cells outside and 2 cells
 /// inside the interface:
-///   - a face of a cell inside (phi_s < 0), or on the domain's boundary, to the fluid's
-///     velocity there, with weight 1e6;
-///   - any other face to the average of the extended cell velocity on its two sides.
+///   - a face of a cell inside (phi_s < 0), or on the axis, to the fluid's velocity
+///     there, with weight 1e6;
+///   - any other face to the average of the extended cell velocity on its two sides (a
+///     wall's face beside a cell outside: the one cell's). A wall bounds the fluid, not
+///     the extension: held to the wall's zero flux, a gap of a cell between a body and a
+///     moving wall left the fit no freedom, and the map in the gap moved with the fluid
+///     the wall sheared (a soft disk carried against a lid at 64^2 blew up at t = 5.04;
+///     it now completes to t = 8).
 /// The normal equations are a graph Laplacian on the band's nodes (plus 1e-12 of its
 /// diagonal for the free constant), solved with CHOLMOD. A cell outside in the band then
 /// takes the average of its faces' fitted velocities, as the fluid's cells take theirs:
