@@ -432,6 +432,7 @@ Scene read(const toml::table& root, const std::string& file) {
     if (body.reference_refinement < 1) b.fail("reference_refinement", "must be >= 1");
     body.band_cells = static_cast<int>(b.integer("band_cells", 20));
     if (body.band_cells < 2) b.fail("band_cells", "must be >= 2");
+    body.extend_from = b.choice("extend_from", {"interface", "core"}, "interface");
     body.tracked_outside = b.number("tracked_outside", 0.7);
     if (!(body.tracked_outside >= 0 && body.tracked_outside <= 0.5 * body.band_cells))
       b.fail("tracked_outside", "must be in [0, band_cells / 2] (cells outside the interface)");

@@ -49,9 +49,13 @@ struct SolidBodySpec {
   double density = 1.0;
   int reference_refinement = 4; ///< SLS: phi0_s spacing = fluid spacing / this
   int band_cells = 20;          ///< SLS: extension band outside the solid, in cells
-  /// SLS: the map is extended from the cells with phi_s < this * dx, so the first cells
-  /// outside keep their advected map (0: from the interface, the paper's rule;
-  /// sls_solid.hpp has the measurements)
+  /// SLS: where the velocity and the map are extended from (sls_solid.hpp): "core", the
+  /// cells where the solid's fraction chi is 1 (phi_s < -eps); "interface", the velocity
+  /// from phi_s < 0 and the map from phi_s < tracked_outside
+  std::string extend_from = "interface";
+  /// SLS, with extend_from = "interface": the map is extended from the cells with
+  /// phi_s < this * dx, so the first cells outside keep their advected map (0: from the
+  /// interface, the paper's rule)
   double tracked_outside = 0.7;
   /// In the cells with 0 <= phi_s < this * dx the solid moves with the divergence-free fit
   /// of its extended velocity (divergence_free_band.hpp; 0: the extension itself): SLS's

@@ -47,10 +47,18 @@ SlsSolid::SlsSolid(const Scene& scene)
     b.fine_dx = grid_.dx / spec.reference_refinement;
     b.fine_dy = grid_.dy / spec.reference_refinement;
     b.phi0.resize(static_cast<size_t>(b.fine_nx + 1) * (b.fine_ny + 1));
+    // Across a periodic side the resting shape is the union of its periodic images, so a
+    // body placed across the seam keeps the part beyond it (reference_distance wraps X).
+    const double lx = grid_.x1() - grid_.x0, ly = grid_.y1() - grid_.y0;
+    const int kx = bc_.periodic_x() ? 1 : 0, ky = bc_.periodic_y() ? 1 : 0;
     for (int j = 0; j <= b.fine_ny; ++j)
-      for (int i = 0; i <= b.fine_nx; ++i)
-        b.phi0[static_cast<size_t>(j) * (b.fine_nx + 1) + i] =
-            spec.region->distance(grid_.x0 + i * b.fine_dx, grid_.y0 + j * b.fine_dy);
+      for (int i = 0; i <= b.fine_nx; ++i) {
+        double d = std::numeric_limits<double>::infinity();
+        for (int p = -kx; p <= kx; ++p)
+          for (int q = -ky; q <= ky; ++q)
+            d = std::min(d, spec.region->distance(grid_.x0 + i * b.fine_dx + p * lx, grid_.y0 + j * b.fine_dy + q * ly));
+        b.phi0[static_cast<size_t>(j) * (b.fine_nx + 1) + i] = d;
+      }
     update_signed_distance(b);
     b.volume0 = tools_.enclosed_volume(b.phi_s, eps_);
     b.rho_seen = spec.density;
@@ -101,6 +109,13 @@ void SlsSolid::update_signed_distance(Body& b, bool keep_far, double max_move) c
   tools_.reinitialize(b.phi_s, 4, false);  // phi0(X) is a distance only where the map is isometric
 }
 
+double SlsSolid::core_depth(const Body& b) const {
+  // A body thinner than 2 eps has no core: its middle half serves instead.
+  double deepest = 0.0;
+  for_each_cell(grid_, [&](int i, int j) { deepest = std::min(deepest, b.phi_s(i, j)); });
+  return std::min(eps_, -0.5 * deepest);
+}
+
 double SlsSolid::max_stable_dt() const {
   double dt = std::numeric_limits<double>::infinity();
   for (size_t k = 0; k < bodies_.size(); ++k)
@@ -114,22 +129,50 @@ void SlsSolid::signed_distance(CellField& phi_s) const {
     for_each_cell(grid_, [&](int i, int j) { phi_s(i, j) = std::min(phi_s(i, j), b.phi_s(i, j)); });
 }
 
-void SlsSolid::fill_displacement_ghosts(CellField& xi, int component) const {
-  // A solid attached to a no-slip wall does not move there: xi = 0 on the wall, odd
-  // ghosts. On the axis the radial displacement is odd (xi_r = 0 there) and the axial
-  // one even. Elsewhere the boundary rule for cells (zero gradient, or periodic).
+void SlsSolid::fill_displacement_ghosts(CellField& xi, int component, const CellField& phi_s) const {
+  // A solid attached to a no-slip wall does not move there: where the cell beside the wall
+  // is inside, xi = 0 on the wall (odd ghosts; zero gradient at a moving wall, as for
+  // any cell field). Beside a cell outside, xi is the
+  // extension, and the wall holds the fluid, not the solid: the ghosts continue it
+  // linearly. Odd there, a body's extension that reached a wall met a jump of 2 xi across
+  // it, which the map's upwind stencils carried in wherever the divergence-free fit let
+  // the extension's flux cross the wall (the elastic-wall cavity at 201^2 with eps = 6 dx
+  // blew up at the side wall at t = 16.55). On the axis the radial displacement is odd
+  // (xi_r = 0 there) and the axial one even. Elsewhere the boundary rule for cells (zero
+  // gradient, or periodic).
   if (component == 0) fill_odd_on_axis(xi);
   else bc_.fill_ghosts(xi);
   const int G = CellField::ghost;
+  auto ghost = [&](Side side, double inner0, double inner1, double phi, int k) {
+    if (phi >= 0) return inner0 + k * (inner0 - inner1);
+    return bc_.side(side).kind == BoundaryKind::no_slip ? -inner0 : inner0;
+  };
+  auto wall = [&](Side side) {
+    const BoundaryKind kind = bc_.side(side).kind;
+    return kind == BoundaryKind::no_slip || kind == BoundaryKind::moving_wall;
+  };
   for (int k = 1; k <= G; ++k) {
-    if (bc_.side(Side::left).kind == BoundaryKind::no_slip)
-      for (int j = -G; j < grid_.ny + G; ++j) xi(-k, j) = -xi(k - 1, j);
-    if (bc_.side(Side::right).kind == BoundaryKind::no_slip)
-      for (int j = -G; j < grid_.ny + G; ++j) xi(grid_.nx - 1 + k, j) = -xi(grid_.nx - k, j);
-    if (bc_.side(Side::bottom).kind == BoundaryKind::no_slip)
-      for (int i = -G; i < grid_.nx + G; ++i) xi(i, -k) = -xi(i, k - 1);
-    if (bc_.side(Side::top).kind == BoundaryKind::no_slip)
-      for (int i = -G; i < grid_.nx + G; ++i) xi(i, grid_.ny - 1 + k) = -xi(i, grid_.ny - k);
+    const int i_last = grid_.nx - 1, j_last = grid_.ny - 1;
+    if (wall(Side::left))
+      for (int j = -G; j < grid_.ny + G; ++j) {
+        const int jc = std::clamp(j, 0, j_last);
+        xi(-k, j) = ghost(Side::left, xi(0, j), xi(1, j), phi_s(0, jc), k);
+      }
+    if (wall(Side::right))
+      for (int j = -G; j < grid_.ny + G; ++j) {
+        const int jc = std::clamp(j, 0, j_last);
+        xi(i_last + k, j) = ghost(Side::right, xi(i_last, j), xi(i_last - 1, j), phi_s(i_last, jc), k);
+      }
+    if (wall(Side::bottom))
+      for (int i = -G; i < grid_.nx + G; ++i) {
+        const int ic = std::clamp(i, 0, i_last);
+        xi(i, -k) = ghost(Side::bottom, xi(i, 0), xi(i, 1), phi_s(ic, 0), k);
+      }
+    if (wall(Side::top))
+      for (int i = -G; i < grid_.nx + G; ++i) {
+        const int ic = std::clamp(i, 0, i_last);
+        xi(i, j_last + k) = ghost(Side::top, xi(i, j_last), xi(i, j_last - 1), phi_s(ic, j_last), k);
+      }
   }
 }
 
@@ -142,8 +185,8 @@ void SlsSolid::fill_odd_on_axis(CellField& f) const {
 
 std::array<CellField, 2> SlsSolid::displacement_with_ghosts(const Body& b) const {
   std::array<CellField, 2> g{b.xi_x, b.xi_y};
-  fill_displacement_ghosts(g[0], 0);
-  fill_displacement_ghosts(g[1], 1);
+  fill_displacement_ghosts(g[0], 0, b.phi_s);
+  fill_displacement_ghosts(g[1], 1, b.phi_s);
   return g;
 }
 
@@ -252,17 +295,32 @@ void SlsSolid::advance(const FluidState& state, double dt) {
     const int sweeps = 2 * b.spec.band_cells;  // dtau = dx / 2 per sweep
     // The velocity and the displacement share their parity across the boundary: zero on
     // a no-slip wall, the radial component odd on the axis (fill_displacement_ghosts).
-    const LevelSetTools::GhostFill radial = [this](CellField& f) { fill_displacement_ghosts(f, 0); };
-    const LevelSetTools::GhostFill axial = [this](CellField& f) { fill_displacement_ghosts(f, 1); };
+    const LevelSetTools::GhostFill radial = [this, &b](CellField& f) { fill_displacement_ghosts(f, 0, b.phi_s); };
+    const LevelSetTools::GhostFill axial = [this, &b](CellField& f) { fill_displacement_ghosts(f, 1, b.phi_s); };
+    // The extensions start from the solid's core, phi_s < -depth (sls_solid.hpp says why);
+    // with extend_from = "interface", the velocity from phi_s < 0 and the map from
+    // phi_s < tracked_outside.
+    const double h = grid_.min_spacing();
+    const bool from_core = b.spec.extend_from == "core";
+    const double depth = from_core ? core_depth(b) : 0.0;
+    const double map_from = from_core ? -depth : b.spec.tracked_outside * h;
+    auto shifted = [&](double by) {
+      CellField f = b.phi_s;
+      for_each_cell(grid_, [&](int i, int j) { f(i, j) -= by; });
+      return f;
+    };
+    const CellField velocity_source = shifted(-depth);
+    const int core_sweeps = sweeps + 2 * static_cast<int>(std::ceil(depth / h));
     CellField ue = uc, ve = vc;  // the extended velocity
     {
       Stopwatch sw(timings_.velocity_extension);
-      tools_.extend(b.phi_s, ue, band, sweeps, true, radial);
-      tools_.extend(b.phi_s, ve, band, sweeps, true, axial);
+      tools_.extend(velocity_source, ue, band + depth, core_sweeps, true, radial);
+      tools_.extend(velocity_source, ve, band + depth, core_sweeps, true, axial);
     }
     if (b.spec.divergence_free_outside > 0) {
       Stopwatch sw(timings_.divergence_free);
-      make_band_divergence_free(grid_, bc_, state.velocity, b.phi_s, b.spec.divergence_free_outside, ue, ve);
+      make_band_divergence_free(grid_, bc_, state.velocity, velocity_source, b.spec.divergence_free_outside + depth / h,
+                                ue, ve);
     }
     auto velocity_at = [&](double, CellField& u, CellField& v) {
       u = ue;
@@ -275,12 +333,10 @@ void SlsSolid::advance(const FluidState& state, double dt) {
     }
     {
       Stopwatch sw(timings_.map_extension);
-      // The map is extended from phi_s < tracked_outside (sls_solid.hpp): the first cells
-      // outside keep their advected map, so the zero contour lies between tracked values.
-      CellField from = b.phi_s;
-      for_each_cell(grid_, [&](int i, int j) { from(i, j) -= b.spec.tracked_outside * grid_.min_spacing(); });
-      tools_.extend(from, b.xi_x, band, sweeps, true, radial);  // linear: the map's gradient is the strain
-      tools_.extend(from, b.xi_y, band, sweeps, true, axial);
+      const CellField map_source = shifted(map_from);
+      const double reach = band + std::max(0.0, -map_from);  // from the core: as far out as the velocity
+      tools_.extend(map_source, b.xi_x, reach, core_sweeps, true, radial);  // linear: the map's gradient is the strain
+      tools_.extend(map_source, b.xi_y, reach, core_sweeps, true, axial);
       // Beyond the band the map is not used: reset it there (X = x), instead of letting the
       // fluid's circulation wind it up without bound (the elastic-wall cavity's vortex took
       // it to non-finite values by t = 16.7).

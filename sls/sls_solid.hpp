@@ -61,6 +61,17 @@
 /// (at the nodes) for the fluid's face averages but not where they meet the linear
 /// extension along a sheared, converging surface flow (README, "SLS back-end").
 ///
+/// With extend_from = "core" (a body key; default "interface", the rule above) both
+/// extensions start from the solid's core instead, phi_s < -eps, where chi = 1: the map in
+/// the smeared band then continues the core's, and so does the stress that chi weighs
+/// there. Tracked through the band, the map's strain follows the blended velocity of the
+/// smeared kink, an O(1) error over a width eps, which puts an O(eps) error into the whole
+/// flow: on the cavity's study (u on y = 1.25 at t = 20, 51/101/201) the L2 order rises
+/// from 1.0 to 2.5. But the band's material is then not elastic: it has no restoring force
+/// of its own: a steady shear layer does not come to rest (max |u| inside 3.1e-3 at
+/// t = 8), a soft disk's energy rises in a decaying vortex, and soft disks tear in shear
+/// and against a moving lid (sls/README.md has the figures).
+///
 /// So in the cells with 0 <= phi_s < divergence_free_outside (a body key, default 5 dx)
 /// the map moves with the divergence-free fit of the extended velocity: a stream function
 /// at the nodes fitted to the fluid's faces inside and the extension's outside
@@ -146,6 +157,9 @@ class SlsSolid final : public SolidModel {
     mutable double rho_seen = 1.0;
   };
   double reference_distance(const Body& b, double X, double Y) const;
+  /// How far inside the extensions start with extend_from = "core": eps, or half the
+  /// body's depth if it is thinner than 2 eps.
+  double core_depth(const Body& b) const;
   /// Body k's stress from its displacement with the ghosts filled (gx, gy), which the
   /// diagnostics reuse for det A.
   CellStress stress(size_t k, const CellField& gx, const CellField& gy) const;
@@ -156,7 +170,8 @@ class SlsSolid final : public SolidModel {
   void update_signed_distance(Body& b, bool keep_far = false,
                               double max_move = std::numeric_limits<double>::infinity()) const;
   /// Ghosts of the displacement component 0 (x or r) or 1 (y or z).
-  void fill_displacement_ghosts(CellField& xi, int component) const;
+  /// phi_s tells which cells beside a no-slip wall are inside (attached: odd ghosts).
+  void fill_displacement_ghosts(CellField& xi, int component, const CellField& phi_s) const;
   /// The boundary rule's ghosts, then odd across an axis: for a field that vanishes there
   /// (a radial component, sigma_rz).
   void fill_odd_on_axis(CellField& f) const;

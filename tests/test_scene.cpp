@@ -107,6 +107,10 @@ TEST_CASE("Overrides set any key, and bad overrides are named", "[scene]") {
                                              "region = { type = \"disk\", center = [0.5, 0.5], radius = 0.2 }\n"
                                              "shear_modulus = 1.0\n";
   CHECK(error_of(with_body, {"solid.bodies.0.tracked_outside=0"}).empty());
+  CHECK(parse_scene(with_body, "good.toml", {}).solid_bodies.at(0).extend_from == "interface");
+  CHECK(parse_scene(with_body, "good.toml", {"solid.bodies.0.extend_from=\"core\""}).solid_bodies.at(0).extend_from == "core");
+  CHECK(std::regex_search(error_of(with_body, {"solid.bodies.0.extend_from=\"middle\""}),
+                          std::regex(R"(solid\.bodies\.0\.extend_from: .*valid: interface, core)")));
   CHECK(std::regex_search(error_of(with_body, {"solid.bodies.0.tracked_outside=-0.5"}),
                           std::regex(R"(solid\.bodies\.0\.tracked_outside: must be in \[0, band_cells / 2\])")));
   CHECK(error_of(with_body, {"solid.bodies.0.divergence_free_outside=0"}).empty());

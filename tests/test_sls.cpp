@@ -222,3 +222,16 @@ TEST_CASE("SLS volume from det A: a uniform dilation reads the same change from 
     CHECK(std::fabs(d.volume_change_det) <= 1e-3);
   }
 }
+
+TEST_CASE("SLS across a periodic seam: a disk placed across it keeps its whole area and stays stress-free", "[sls]") {
+  // The resting shape is sampled as the union of its periodic images; sampled once, a
+  // disk centred 0.1 from the seam lost the part beyond it, and its cut edge blew the run
+  // up by t = 0.47 (data/scenes/disk_wall_gap.toml with the disk at (0.1, 0.5)).
+  Scene sc = test::scene("disk_wall_gap", {"solid.bodies.0.region.center=[0.0, 0.5]", "output.interval=0"});
+  Scene centred = test::scene("disk_wall_gap", {"solid.bodies.0.region.center=[1.0, 0.5]", "output.interval=0"});
+  SlsSolid across(sc), inside(centred);
+  const double a = across.diagnostics(false).volume, b = inside.diagnostics(false).volume;
+  std::printf("disk across the seam: area %.6f, the same disk away from it %.6f\n", a, b);
+  CHECK(std::fabs(a - b) <= 1e-9 * b);  // the same cells, half of them beyond the seam
+  CHECK(across.diagnostics(false).max_stress <= 1e-12);
+}
