@@ -206,6 +206,41 @@ TEST_CASE("Extreme deformation: the soft disk in shear, 64 x 32, reaches t = 4 s
   }
 }
 
+TEST_CASE("Near a wall: a soft disk carried within a cell of a moving lid, 64^2, completes for either back-end",
+          "[stability]") {
+  // data/scenes/disk_lid_cavity.toml: the disk's top comes within a cell of the lid from
+  // t = 4.8 to 5. SLS blew up there at t = 5.04 while the divergence-free fit held a
+  // wall's face beside a cell outside to the wall's zero flux: the gap's velocity was then
+  // fixed by the fluid's, sheared by the lid (divergence_free_band.hpp). Measured: SLS
+  // area drift 0.28 % at most, ZFM 5.7e-5; the interface's nearest to the lid 1.56 dx
+  // and 1.26 dx (the cell-centre phi_s of the top row plus half a cell).
+  for (const std::string backend : {"sls", "zfm"}) {
+    Scene sc = test::scene("disk_lid_cavity", {"output.interval=0", "solid.backend=" + backend});
+    Simulation sim(sc, make_solid(sc));
+    bool completed = true;
+    double drift = 0, nearest = 1.0;
+    while (sim.time() < sc.t_end - 1e-9) {
+      StepRecord r = sim.step(sim.next_dt());
+      if (!std::isfinite(r.max_velocity) || r.max_velocity > 10) {
+        completed = false;
+        std::printf("disk by the lid %s: stopped at t = %.2f (max |u| = %.3g)\n", backend.c_str(), r.t, r.max_velocity);
+        break;
+      }
+      drift = std::max(drift, std::abs(r.solid_at(SolidColumn::volume_change)));
+      CellField phi(sc.grid);
+      sim.solid().signed_distance(phi);
+      for (int i = 0; i < sc.grid.nx; ++i) nearest = std::min(nearest, phi(i, sc.grid.ny - 1) + 0.5 * sc.grid.dy);
+    }
+    std::printf("disk by the lid %s, 64^2: t = %.2f, area drift %.3g at most, nearest the lid %.2f dx\n",
+                backend.c_str(), sim.time(), drift, nearest / sc.grid.dy);
+    INFO(backend);
+    CHECK(completed);
+    CHECK(drift <= 5e-3);
+    CHECK(nearest < 2.0 * sc.grid.dy);  // the case does bring the disk within two cells of the lid
+    CHECK(nearest > 0.0);               // and the solid does not cross it
+  }
+}
+
 TEST_CASE("Thin solids: the Couette sandwich with a layer 2, 4 and 8 cells thick", "[stability]") {
   // 32 cells across. The interface is smeared over 2 eps = 3 cells, so a layer of 2 cells
   // is all mixture zone: its error, relative to what the solid changes in the flow, is
