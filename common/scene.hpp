@@ -62,6 +62,9 @@ struct SolidBodySpec {
   /// map (default 5), ZFM's nodes (at most 2: ZFM extends its velocity 3 cells; default 2
   /// with solid.transfer = "spread", 0 with "stress")
   double divergence_free_outside = 5.0;
+  /// SLS: after each step, move the interface along its normal (in the map) so that the
+  /// enclosed volume equals the material's det A volume (off: the paper's method)
+  bool volume_correction = false;
 };
 
 /// A centreline profile from published data to compare against at the end of a run.

@@ -358,7 +358,54 @@ void SlsSolid::advance(const FluidState& state, double dt) {
     // lost the coarse droplet at its pinch-off (60.7 and 64.2 us), and 0.25 takes it
     // through at time.cfl 1, 0.95, 0.9 and 0.8 (README, "Stability").
     update_signed_distance(b, true, umax * dt + 0.25 * grid_.min_spacing());
+    if (b.spec.volume_correction) restore_volume(b);
   }
+}
+
+double SlsSolid::resting_volume(const Body& b, const CellField& gx, const CellField& gy) const {
+  // dX dY (R / r) = det A^-1 dx dy: the resting volume of a cell's material, weighted by chi
+  const double revolution = grid_.axisymmetric() ? 2 * M_PI : 1.0;
+  double rest = 0;
+  for_each_cell(grid_, [&](int i, int j) {
+    const double chi = 1.0 - smoothed_heaviside(b.phi_s(i, j), eps_);
+    if (chi == 0) return;
+    const auto [a11, a12, a21, a22] = inverse_gradient(grid_, gx, gy, i, j);
+    const double hoop = grid_.axisymmetric() ? (grid_.x_cell(i) - gx(i, j)) / grid_.x_cell(i) : 1.0;
+    rest += chi * (a11 * a22 - a12 * a21) * hoop * grid_.cell_volume(i) * revolution;
+  });
+  return rest;
+}
+
+void SlsSolid::restore_volume(Body& b) const {
+  // The enclosed volume is brought back to the material's (det A) volume by moving the
+  // interface a distance delta along its normal: in the map, X' = X - delta grad phi0 /
+  // |grad phi0|^2, so that phi0(X') = phi0(X) - delta to first order. dV/d(delta) is read
+  // from the enclosed volume itself, so the planar and axisymmetric cases are one.
+  const std::array<CellField, 2> g = displacement_with_ghosts(b);
+  const double target = resting_volume(b, g[0], g[1]);
+  const double h = grid_.min_spacing(), probe = 1e-3 * h;
+  const double v = tools_.enclosed_volume(b.phi_s, eps_);
+  CellField grown = b.phi_s;
+  for_each_cell(grid_, [&](int i, int j) { grown(i, j) -= probe; });
+  const double rate = (tools_.enclosed_volume(grown, eps_) - v) / probe;
+  if (!(rate > 0) || !(target > 0)) return;
+  const double delta = (target - v) / rate;
+  // Only the interface's neighbourhood moves: the smeared band and two cells beyond it
+  // inside, tapered to zero over two more (moved everywhere, a disk's map was dilated by
+  // delta / r near its centre).
+  const double band = b.spec.band_cells * h, deep = eps_ + 4 * h;
+  for_each_cell(grid_, [&](int i, int j) {
+    const double w = std::clamp((b.phi_s(i, j) + deep) / (2 * h), 0.0, 1.0);
+    if (b.phi_s(i, j) >= band || w == 0) return;
+    const double X = grid_.x_cell(i) - b.xi_x(i, j), Y = grid_.y_cell(j) - b.xi_y(i, j);
+    const double px = (reference_distance(b, X + b.fine_dx, Y) - reference_distance(b, X - b.fine_dx, Y)) / (2 * b.fine_dx);
+    const double py = (reference_distance(b, X, Y + b.fine_dy) - reference_distance(b, X, Y - b.fine_dy)) / (2 * b.fine_dy);
+    const double g2 = px * px + py * py;
+    if (g2 < 0.25) return;  // a ridge of phi0 (the reference shape's medial axis): no normal to move along
+    b.xi_x(i, j) += w * delta * px / g2;
+    b.xi_y(i, j) += w * delta * py / g2;
+    b.phi_s(i, j) -= w * delta;
+  });
 }
 
 SolidDiagnostics SlsSolid::diagnostics(bool with_interface) const {
@@ -373,14 +420,11 @@ SolidDiagnostics SlsSolid::diagnostics(bool with_interface) const {
     const std::array<CellField, 2> g = displacement_with_ghosts(b);
     const CellField &gx = g[0], &gy = g[1];  // named references: lambdas capture them (C++17)
     CellStress s = stress(k, gx, gy);
+    rest += resting_volume(b, gx, gy);
     for_each_cell(grid_, [&](int i, int j) {
       // W = (mu_s / 2)(tr(A A^T) - d) = (sigma_xx + sigma_yy + sigma_tt) / 2, weighted by chi
       double chi = 1.0 - smoothed_heaviside(b.phi_s(i, j), eps_);
       d.elastic_energy += chi * 0.5 * (s.xx(i, j) + s.yy(i, j) + s.tt(i, j)) * grid_.cell_volume(i) * revolution;
-      // dX dY (R / r) = det A^-1 dx dy: the resting volume of the cell's material
-      const auto [a11, a12, a21, a22] = inverse_gradient(grid_, gx, gy, i, j);
-      double hoop = grid_.axisymmetric() ? (grid_.x_cell(i) - gx(i, j)) / grid_.x_cell(i) : 1.0;
-      rest += chi * (a11 * a22 - a12 * a21) * hoop * grid_.cell_volume(i) * revolution;
       if (b.phi_s(i, j) >= 0) return;
       d.max_stress = std::max(d.max_stress, stress_norm(s, i, j));
       d.max_displacement = std::max(d.max_displacement, std::hypot(b.xi_x(i, j), b.xi_y(i, j)));

@@ -160,6 +160,11 @@ class SlsSolid final : public SolidModel {
   /// How far inside the extensions start with extend_from = "core": eps, or half the
   /// body's depth if it is thinner than 2 eps.
   double core_depth(const Body& b) const;
+  /// The resting volume of b's material, sum chi det A^-1 dV (the ghosts of xi filled).
+  double resting_volume(const Body& b, const CellField& gx, const CellField& gy) const;
+  /// With volume_correction: moves b's interface along its normal, in the map, until the
+  /// enclosed volume equals the material's resting volume.
+  void restore_volume(Body& b) const;
   /// Body k's stress from its displacement with the ghosts filled (gx, gy), which the
   /// diagnostics reuse for det A.
   CellStress stress(size_t k, const CellField& gx, const CellField& gy) const;

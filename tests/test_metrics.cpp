@@ -65,7 +65,7 @@ TEST_CASE("Orders: e = C h^p returns p, and Richardson recovers a known sequence
 }
 
 TEST_CASE("The shipped gate files parse, with their scenes found from the gate file's folder", "[metrics]") {
-  for (const char* name : {"ci", "paper", "stability"}) {
+  for (const char* name : {"ci", "paper", "paper_51", "stability"}) {
     std::vector<Gate> gates = read_gate_file(std::string(FSIV_SOURCE_DIR) + "/data/gates/" + name + ".toml");
     CHECK(gates.size() >= 6);
     for (const Gate& g : gates) CHECK(std::filesystem::exists(g.scene));

@@ -2,6 +2,7 @@
 // (data/scenes/couette_elastic_layer.toml; Sugiyama et al. 2011), the two coupling
 // forms, rigid rotation (data/scenes/disk_rigid_rotation.toml) and the elastic-wall cavity.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -234,4 +235,20 @@ TEST_CASE("SLS across a periodic seam: a disk placed across it keeps its whole a
   std::printf("disk across the seam: area %.6f, the same disk away from it %.6f\n", a, b);
   CHECK(std::fabs(a - b) <= 1e-9 * b);  // the same cells, half of them beyond the seam
   CHECK(across.diagnostics(false).max_stress <= 1e-12);
+}
+
+TEST_CASE("SLS volume correction: the disk carried by the lid keeps its area within 0.15 %", "[sls]") {
+  // data/scenes/disk_lid_cavity.toml at 64^2: the area drifts by 0.30 % at most without
+  // the correction (test_stability), the contour of phi_s leaving the material; with it,
+  // 0.097 % at most (sls/README.md).
+  Scene sc = test::scene("disk_lid_cavity", {"output.interval=0", "solid.bodies.0.volume_correction=true"});
+  Simulation sim(sc, make_solid(sc));
+  double drift = 0;
+  while (sim.time() < sc.t_end - 1e-9) {
+    StepRecord r = sim.step(sim.next_dt());
+    REQUIRE(r.max_velocity < 10);
+    drift = std::max(drift, std::abs(r.solid_at(SolidColumn::volume_change)));
+  }
+  std::printf("disk by the lid with the volume correction: area drift %.3g at most\n", drift);
+  CHECK(drift <= 1.5e-3);
 }
