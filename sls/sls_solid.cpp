@@ -129,22 +129,26 @@ void SlsSolid::signed_distance(CellField& phi_s) const {
     for_each_cell(grid_, [&](int i, int j) { phi_s(i, j) = std::min(phi_s(i, j), b.phi_s(i, j)); });
 }
 
-void SlsSolid::fill_displacement_ghosts(CellField& xi, int component, const CellField& phi_s) const {
+void SlsSolid::fill_displacement_ghosts(CellField& xi, int component, const CellField& phi_s, bool linear) const {
   // A solid attached to a no-slip wall does not move there: where the cell beside the wall
   // is inside, xi = 0 on the wall (odd ghosts; zero gradient at a moving wall, as for
   // any cell field). Beside a cell outside, xi is the
-  // extension, and the wall holds the fluid, not the solid: the ghosts continue it
-  // linearly. Odd there, a body's extension that reached a wall met a jump of 2 xi across
-  // it, which the map's upwind stencils carried in wherever the divergence-free fit let
-  // the extension's flux cross the wall (the elastic-wall cavity at 201^2 with eps = 6 dx
-  // blew up at the side wall at t = 16.55). On the axis the radial displacement is odd
+  // extension, and the wall holds the fluid, not the solid: the ghosts continue it,
+  // linearly for the map's advection and its differences (`linear`), constant for the
+  // extension's upwind sweeps (a linear ghost there is read downwind wherever the normal
+  // points away from the wall, and the sweeps amplified it: the cavity with
+  // extend_from = "core" reached xi = 4e17 at the side wall in two steps). Odd there, a
+  // body's extension that reached a wall met a jump of 2 xi across it, which the map's
+  // upwind stencils carried in wherever the divergence-free fit let the extension's flux
+  // cross the wall (the elastic-wall cavity at 201^2 with eps = 6 dx blew up at the side
+  // wall at t = 16.55). On the axis the radial displacement is odd
   // (xi_r = 0 there) and the axial one even. Elsewhere the boundary rule for cells (zero
   // gradient, or periodic).
   if (component == 0) fill_odd_on_axis(xi);
   else bc_.fill_ghosts(xi);
   const int G = CellField::ghost;
   auto ghost = [&](Side side, double inner0, double inner1, double phi, int k) {
-    if (phi >= 0) return inner0 + k * (inner0 - inner1);
+    if (phi >= 0) return linear ? inner0 + k * (inner0 - inner1) : inner0;
     return bc_.side(side).kind == BoundaryKind::no_slip ? -inner0 : inner0;
   };
   auto wall = [&](Side side) {
@@ -185,8 +189,8 @@ void SlsSolid::fill_odd_on_axis(CellField& f) const {
 
 std::array<CellField, 2> SlsSolid::displacement_with_ghosts(const Body& b) const {
   std::array<CellField, 2> g{b.xi_x, b.xi_y};
-  fill_displacement_ghosts(g[0], 0, b.phi_s);
-  fill_displacement_ghosts(g[1], 1, b.phi_s);
+  fill_displacement_ghosts(g[0], 0, b.phi_s, true);
+  fill_displacement_ghosts(g[1], 1, b.phi_s, true);
   return g;
 }
 
@@ -295,8 +299,6 @@ void SlsSolid::advance(const FluidState& state, double dt) {
     const int sweeps = 2 * b.spec.band_cells;  // dtau = dx / 2 per sweep
     // The velocity and the displacement share their parity across the boundary: zero on
     // a no-slip wall, the radial component odd on the axis (fill_displacement_ghosts).
-    const LevelSetTools::GhostFill radial = [this, &b](CellField& f) { fill_displacement_ghosts(f, 0, b.phi_s); };
-    const LevelSetTools::GhostFill axial = [this, &b](CellField& f) { fill_displacement_ghosts(f, 1, b.phi_s); };
     // The extensions start from the solid's core, phi_s < -depth (sls_solid.hpp says why);
     // with extend_from = "interface", the velocity from phi_s < 0 and the map from
     // phi_s < tracked_outside.
@@ -310,6 +312,12 @@ void SlsSolid::advance(const FluidState& state, double dt) {
       return f;
     };
     const CellField velocity_source = shifted(-depth);
+    // A wall's ghosts are odd beside the cells the extensions start from (the attached
+    // solid), and continue the extension elsewhere (fill_displacement_ghosts).
+    const LevelSetTools::GhostFill radial = [&](CellField& f) { fill_displacement_ghosts(f, 0, velocity_source, false); };
+    const LevelSetTools::GhostFill axial = [&](CellField& f) { fill_displacement_ghosts(f, 1, velocity_source, false); };
+    const LevelSetTools::GhostFill radial_linear = [&](CellField& f) { fill_displacement_ghosts(f, 0, velocity_source, true); };
+    const LevelSetTools::GhostFill axial_linear = [&](CellField& f) { fill_displacement_ghosts(f, 1, velocity_source, true); };
     const int core_sweeps = sweeps + 2 * static_cast<int>(std::ceil(depth / h));
     CellField ue = uc, ve = vc;  // the extended velocity
     {
@@ -328,8 +336,8 @@ void SlsSolid::advance(const FluidState& state, double dt) {
     };
     {
       Stopwatch sw(timings_.map_advection);
-      tools_.advect(b.xi_x, velocity_at, state.t, dt, &ue, radial);
-      tools_.advect(b.xi_y, velocity_at, state.t, dt, &ve, axial);
+      tools_.advect(b.xi_x, velocity_at, state.t, dt, &ue, radial_linear);
+      tools_.advect(b.xi_y, velocity_at, state.t, dt, &ve, axial_linear);
     }
     {
       Stopwatch sw(timings_.map_extension);

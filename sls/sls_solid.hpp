@@ -175,8 +175,9 @@ class SlsSolid final : public SolidModel {
   void update_signed_distance(Body& b, bool keep_far = false,
                               double max_move = std::numeric_limits<double>::infinity()) const;
   /// Ghosts of the displacement component 0 (x or r) or 1 (y or z).
-  /// phi_s tells which cells beside a no-slip wall are inside (attached: odd ghosts).
-  void fill_displacement_ghosts(CellField& xi, int component, const CellField& phi_s) const;
+  /// phi_s tells which cells beside a no-slip wall are inside (attached: odd ghosts);
+  /// beside the others the ghosts continue xi linearly, or with `linear` false constant.
+  void fill_displacement_ghosts(CellField& xi, int component, const CellField& phi_s, bool linear) const;
   /// The boundary rule's ghosts, then odd across an axis: for a field that vanishes there
   /// (a radial component, sigma_rz).
   void fill_odd_on_axis(CellField& f) const;
