@@ -130,20 +130,19 @@ void SlsSolid::signed_distance(CellField& phi_s) const {
 }
 
 void SlsSolid::fill_displacement_ghosts(CellField& xi, int component, const CellField& phi_s, bool linear) const {
-  // A solid attached to a no-slip wall does not move there: where the cell beside the wall
-  // is inside, xi = 0 on the wall (odd ghosts; zero gradient at a moving wall, as for
-  // any cell field). Beside a cell outside, xi is the
-  // extension, and the wall holds the fluid, not the solid: the ghosts continue it,
-  // linearly for the map's advection and its differences (`linear`), constant for the
-  // extension's upwind sweeps (a linear ghost there is read downwind wherever the normal
-  // points away from the wall, and the sweeps amplified it: the cavity with
-  // extend_from = "core" reached xi = 4e17 at the side wall in two steps). Odd there, a
-  // body's extension that reached a wall met a jump of 2 xi across it, which the map's
-  // upwind stencils carried in wherever the divergence-free fit let the extension's flux
-  // cross the wall (the elastic-wall cavity at 201^2 with eps = 6 dx blew up at the side
-  // wall at t = 16.55). On the axis the radial displacement is odd
-  // (xi_r = 0 there) and the axial one even. Elsewhere the boundary rule for cells (zero
-  // gradient, or periodic).
+  // A solid attached to a no-slip wall does not move there: where the cell beside the
+  // wall is inside, xi = 0 on the wall (odd ghosts; zero gradient at a moving wall, as
+  // for any cell field). Beside a cell outside, xi is the extension, and the wall holds
+  // the fluid, not the solid: the ghosts continue it, linearly for the map's advection and
+  // its differences (`linear`), constant for the extension's upwind sweeps (a linear
+  // ghost there is read downwind wherever the normal points away from the wall, and the
+  // sweeps amplified it: the cavity with extend_from = "core" reached xi = 4e17 at the
+  // side wall in two steps). Odd there, a body's extension that reached a wall met a jump
+  // of 2 xi across it, which the map's upwind stencils carried in wherever the
+  // divergence-free fit let the extension's flux cross the wall (the elastic-wall cavity
+  // at 201^2 with eps = 6 dx blew up at the side wall at t = 16.55). On the axis the
+  // radial displacement is odd (xi_r = 0 there) and the axial one even. Elsewhere the
+  // boundary rule for cells (zero gradient, or periodic).
   if (component == 0) fill_odd_on_axis(xi);
   else bc_.fill_ghosts(xi);
   const int G = CellField::ghost;
@@ -297,8 +296,6 @@ void SlsSolid::advance(const FluidState& state, double dt) {
     max_velocity_inside_ = max_speed_inside(grid_, uc, vc, b.phi_s, max_velocity_inside_);
     const double band = b.spec.band_cells * grid_.min_spacing();
     const int sweeps = 2 * b.spec.band_cells;  // dtau = dx / 2 per sweep
-    // The velocity and the displacement share their parity across the boundary: zero on
-    // a no-slip wall, the radial component odd on the axis (fill_displacement_ghosts).
     // The extensions start from the solid's core, phi_s < -depth (sls_solid.hpp says why);
     // with extend_from = "interface", the velocity from phi_s < 0 and the map from
     // phi_s < tracked_outside.
@@ -312,8 +309,9 @@ void SlsSolid::advance(const FluidState& state, double dt) {
       return f;
     };
     const CellField velocity_source = shifted(-depth);
-    // A wall's ghosts are odd beside the cells the extensions start from (the attached
-    // solid), and continue the extension elsewhere (fill_displacement_ghosts).
+    // The velocity and the displacement share their ghosts: odd at a no-slip wall beside
+    // the cells the extensions start from (an attached solid), continuing the extension
+    // elsewhere, the radial component odd on the axis (fill_displacement_ghosts).
     const LevelSetTools::GhostFill radial = [&](CellField& f) { fill_displacement_ghosts(f, 0, velocity_source, false); };
     const LevelSetTools::GhostFill axial = [&](CellField& f) { fill_displacement_ghosts(f, 1, velocity_source, false); };
     const LevelSetTools::GhostFill radial_linear = [&](CellField& f) { fill_displacement_ghosts(f, 0, velocity_source, true); };
