@@ -67,10 +67,10 @@
 /// there. Tracked through the band, the map's strain follows the blended velocity of the
 /// smeared kink, an O(1) error over a width eps, which puts an O(eps) error into the whole
 /// flow: on the cavity's study (u on y = 1.25 at t = 20, 51/101/201) the L2 order rises
-/// from 1.0 to 2.5. But the band's material is then not elastic: it has no restoring force
-/// of its own: a steady shear layer does not come to rest (max |u| inside 3.1e-3 at
-/// t = 8), a soft disk's energy rises in a decaying vortex, and soft disks tear in shear
-/// and against a moving lid (sls/README.md has the figures).
+/// from 1.0 to 2.5. But the band's material then has no restoring force of its own: a
+/// steady shear layer does not come to rest (max |u| inside 3.1e-3 at t = 8), a soft
+/// disk's energy rises in a decaying vortex, and soft disks tear in shear and against a
+/// moving lid (sls/README.md has the figures).
 ///
 /// So in the cells with 0 <= phi_s < divergence_free_outside (a body key, default 5 dx)
 /// the map moves with the divergence-free fit of the extended velocity: a stream function
