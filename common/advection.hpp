@@ -1,6 +1,6 @@
 #pragma once
 /// \file advection.hpp
-/// Momentum advection N(u) = div(u u) (= u . grad u where div u = 0), METHOD.md eq. 24.
+/// Momentum advection N(u) = div(u u) (= u . grad u where div u = 0), the SLS paper's eq. 24.
 ///
 /// Flux form on the MAC grid: the x-momentum flux through the cell centre (i+1/2, j) is
 /// ubar * u_up with ubar = (u_i + u_{i+1}) / 2 and u_up the upwind MUSCL reconstruction

@@ -10,7 +10,7 @@
 /// faces, whose node divergence vanishes with the fluid's); outside it is the linear
 /// extension along the normal, and where the two meet, under the sheared, converging
 /// flow along the elastic wall of the cavity, the node divergence was +0.024 / -0.020 at
-/// 51^2 and the wall's volume grew at first order in dx (sls_solid.hpp, README).
+/// 51^2 and the wall's volume grew at first order in dx (sls_solid.hpp, sls/README.md).
 /// Why (ZFM): the nodes near the surface read the same extension; its divergence
 /// compressed the elements there each step, the volume correction moved the nodes back,
 /// and the fluid kept flowing through the wall's surface (the cavity wall's creep;

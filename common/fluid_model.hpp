@@ -1,7 +1,7 @@
 #pragma once
 /// \file fluid_model.hpp
 /// Fluid properties rho, mu on the cell centres and the fluid-fluid interfaces
-/// (METHOD.md eq. 9, 12-15, 21-23, 26).
+/// (the SLS paper's eq. 9, 12-15, 21-23, 26).
 ///
 /// `SingleFluid` is a constant: a one-fluid scene builds no level set at all.
 /// `FluidLayers` holds one level set per fluid after the first (negative inside that

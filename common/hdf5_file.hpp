@@ -1,6 +1,6 @@
 #pragma once
 /// \file hdf5_file.hpp
-/// A small RAII layer over the HDF5 C API (BUILD-NOTES: the C++ API adds odd
+/// A small RAII layer over the HDF5 C API (measured here: the C++ API adds odd
 /// definitions). Groups own their hid_t; errors become std::runtime_error naming the
 /// file and object. Datasets are double arrays in row-major order.
 #include <hdf5.h>

@@ -1,6 +1,6 @@
 #pragma once
 /// \file level_set.hpp
-/// Level-set toolkit on cell-centred fields (METHOD.md eq. 13-15, 21-23), shared by the
+/// Level-set toolkit on cell-centred fields (the SLS paper's eq. 13-15, 21-23), shared by the
 /// fluid interfaces and the SLS back-end.
 ///
 /// - transport  dphi/dt + u . grad phi = 0: WENO5 upwind derivatives (Jiang & Peng

@@ -1,6 +1,6 @@
 #pragma once
 /// \file operators.hpp
-/// Sparse operators of the projection method on the MAC grid (METHOD.md eq. 24-28).
+/// Sparse operators of the projection method on the MAC grid (the SLS paper's eq. 24-28).
 ///
 /// Unknowns U: the u faces that are solved for, then the v faces (VelocityLayout).
 /// Every face f has a control volume M_f (r dx dy, halved on an outflow face) and every

@@ -266,7 +266,7 @@ StepRecord Simulation::step(double dt) {
   const VelocityLayout& layout = ops_.layout();
   FluidState state{grid_, vel_, p_, rho_, t_};
   compute_forces(t_ + 0.5 * dt, accel_, &rec.phase_s);
-  if (fluid_->has_interfaces()) {  // with u^n over the whole step (METHOD.md sub-step 3)
+  if (fluid_->has_interfaces()) {  // with u^n over the whole step (the SLS paper's sub-step 3)
     ScopedPhase timer(rec.phase_s, Phase::interfaces);
     fluid_->advance([&](double, CellField& uc, CellField& vc) { cell_velocity(grid_, vel_, uc, vc); }, t_, dt);
   }

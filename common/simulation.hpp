@@ -1,7 +1,7 @@
 #pragma once
 /// \file simulation.hpp
 /// The shared fluid stepper: one time step of the two-step fractional method of
-/// METHOD.md eq. (24)-(28), as named phases (phase_timer.hpp):
+/// the SLS paper's eq. (24)-(28), as named phases (phase_timer.hpp):
 ///
 ///   forces       F^n = g + forcing(t^{n+1/2}) + surface tension + solid coupling  eq. 9,10,20,25
 ///   interfaces   advance the solid (and fluid interfaces) with u^n               eq. 21-23

@@ -1,7 +1,7 @@
 #pragma once
 /// \file solid_coupling.hpp
 /// The solid's coupling acceleration on the MAC faces, shared by both back-ends so that
-/// SLS and ZFM differ only in how they obtain the stress and the shape (METHOD.md eq. 4,
+/// SLS and ZFM differ only in how they obtain the stress and the shape (the SLS paper's eq. 4,
 /// 10, 20): each back-end gives the Cauchy stress at the cell centres and its signed
 /// distance phi_s (negative inside); this file turns them into
 ///

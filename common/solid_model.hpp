@@ -1,11 +1,11 @@
 #pragma once
 /// \file solid_model.hpp
-/// The seam between the shared fluid solver and a solid back-end (DESIGN.md).
+/// The seam between the shared fluid solver and a solid back-end.
 ///
 /// The stepper calls a back-end only through this interface, so SLS (sls/, Eulerian
 /// reference map) and ZFM (zfm/, Lagrangian mesh) are interchangeable and compare/
 /// measures both the same way. Both present their shape and stress on the Eulerian
-/// grid: a signed distance phi_s (negative inside, METHOD.md section 3.2) and the
+/// grid: a signed distance phi_s (negative inside, the SLS paper, section 3.2) and the
 /// coupling acceleration chi B + F_sf = (1/rho) div(chi sigma) on the velocity faces.
 ///
 /// `NoSolid` is the null object of a fluid-only scene: it limits no time step, adds no
@@ -73,7 +73,7 @@ class SolidModel {
   virtual void signed_distance(CellField& phi_s) const = 0;
   /// Adds chi B + F_sf (an acceleration) to `accel` on every velocity face.
   virtual void add_coupling_force(const FluidState& state, VelocityField& accel) const = 0;
-  /// Moves the solid with u^n over dt (METHOD.md sub-step 3).
+  /// Moves the solid with u^n over dt (the SLS paper's sub-step 3).
   virtual void advance(const FluidState& state, double dt) = 0;
   /// Volume, its change, max |u| inside (at the last advance), max stress; the interface
   /// polylines too when asked (they cost a contour pass).

@@ -3,7 +3,7 @@
 /// Symmetric positive definite solves on CHOLMOD (SuiteSparse) for systems whose matrix
 /// keeps its sparsity pattern but may change its values from step to step.
 ///
-/// Strategy (BUILD-NOTES: refactoring every step costs 50x a solve at 256^2):
+/// Strategy (measured here: refactoring every step costs 50x a solve at 256^2):
 /// - the pattern is analysed once (fill-reducing ordering, symbolic factor);
 /// - the first matrix is factored; while the matrix is unchanged, solves are direct;
 /// - when the values change, the old factor, rescaled symmetrically by the change of the

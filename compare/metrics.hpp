@@ -1,6 +1,6 @@
 #pragma once
 /// \file metrics.hpp
-/// The comparison metrics of compare/ (DESIGN.md "compare"), on plain data so that they
+/// The comparison metrics of compare/, on plain data so that they
 /// apply to outputs of either back-end and are tested on their own.
 ///
 /// Interface distance between two sets of polylines A and B (zero contours; open or

@@ -362,7 +362,7 @@ void SlsSolid::advance(const FluidState& state, double dt) {
     // 64 x 32 disk stopped at t = 3.3, 128 x 64 at 3.8). The value is measured, not
     // derived: 0, 0.1, 0.25 and 0.5 dx all take the 64 x 32 disk to t = 4, but 0.1 and 0.5
     // lost the coarse droplet at its pinch-off (60.7 and 64.2 us), and 0.25 takes it
-    // through at time.cfl 1, 0.95, 0.9 and 0.8 (README, "Stability").
+    // through at time.cfl 1, 0.95, 0.9 and 0.8 (data/README.md).
     update_signed_distance(b, true, umax * dt + 0.25 * grid_.min_spacing());
     if (b.spec.volume_correction) restore_volume(b);
   }

@@ -1,7 +1,6 @@
 #pragma once
 /// \file sls_solid.hpp
-/// The solid level set method (SLS; seed/sls-method-paper.txt, METHOD.md "Solid level
-/// sets"): a fully Eulerian solid behind the SolidModel seam.
+/// The solid level set method (SLS): a fully Eulerian solid behind the SolidModel seam.
 ///
 /// Per body, on the fluid's cell centres:
 ///   xi = x - X     the displacement, carried instead of the reference map X itself:
@@ -12,7 +11,7 @@
 ///                  `reference_refinement` times finer than the fluid's
 ///   phi_s(x)       = phi0_s(x - xi) by bilinear interpolation (eq. 16-18), then
 ///                  re-initialized near the interface (eq. 22)
-/// The map moves with the extended velocity (METHOD.md "Advancing interfaces"): the
+/// The map moves with the extended velocity (the SLS paper, advancing the interfaces): the
 /// fluid velocity inside the solid, extrapolated along the normal into a band of
 /// `band_cells` cells outside (PDE extension, level_set.hpp), and xi is extended after
 /// each step the same way. Both extensions are linear (the normal derivative first,
@@ -59,7 +58,7 @@
 /// re-initialization of phi_s (+0.238 %) made it larger. The advection step made it: det
 /// A^-1 there follows the divergence of the velocity the map moves with, which is zero
 /// (at the nodes) for the fluid's face averages but not where they meet the linear
-/// extension along a sheared, converging surface flow (README, "SLS back-end").
+/// extension along a sheared, converging surface flow (sls/README.md).
 ///
 /// With extend_from = "core" (a body key; default "interface", the rule above) both
 /// extensions start from the solid's core instead, phi_s < -eps, where chi = 1: the map in

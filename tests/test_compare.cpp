@@ -52,7 +52,7 @@ TEST_CASE("Elastic-wall cavity, 101^2: ZFM's steady state, volume change and int
   // Issue 5's cavity test: the scene as it is (both back-ends' defaults), to t = 69.6.
   // SLS's own figures are tests/test_sls.cpp's; here SLS gives the interface to compare with.
   // Measured (6.5 minutes): max |u| inside 9.996e-6, volume change 7.7e-13 at most,
-  // Hausdorff 0.121 dx at most over the 8 snapshots (README, "ZFM back-end"). With the
+  // Hausdorff 0.121 dx at most over the 8 snapshots (zfm/README.md). With the
   // paper's stress transfer and no fit, the release before: 8.994e-5, failing the first.
   std::string dir = test::scratch_dir("cavity_pair");
   for (const char* backend : {"sls", "zfm"})

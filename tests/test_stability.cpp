@@ -352,7 +352,7 @@ TEST_CASE("The droplet case, coarse: both back-ends complete and agree (the curv
   // Up to 55 us, before the pinch-off, the gap measures how the two solids differ (0.3 to
   // 0.5 % at time.cfl 1 down to 0.125). At about 58 us the draining neck pinches off onto
   // the sphere's top, and the max velocity's spikes there move with the time step by as
-  // much as with the back-end (README, "Stability and the droplet case").
+  // much as with the back-end (data/README.md).
   const double before_pinch_off = 55.0;
   double worst = 0, worst_before = 0, worst_t = 0, worst_sls = 0, worst_zfm = 0;
   for (size_t k = 0, m = 0; k < sls.t.size(); ++k) {

@@ -267,7 +267,7 @@ TEST_CASE("ZFM elastic-wall cavity, 33^2 to t = 40: the divergence-free fit of t
   // where they read the extension, and the volume correction no longer cancels a flow
   // through the surface each step. Measured: max |u| in the wall at t = 40 3.86e-5 with
   // the fit, 6.69e-5 without (4.9e-4 with the stress transfer); at 101^2 and t = 69.6,
-  // 1.0e-5 against 4.6e-5 (README, "ZFM back-end").
+  // 1.0e-5 against 4.6e-5 (zfm/README.md).
   auto final_creep = [](const std::string& fit) {
     Scene sc = test::scene("cavity_elastic_wall", {"grid.nx=33", "grid.ny=33", "time.end=40", "solid.backend=zfm",
                                                    "solid.bodies.0.divergence_free_outside=" + fit});

@@ -18,7 +18,7 @@
 /// Why: with the paper's transfer (the recovered nodal stress sampled at the cells and
 /// differenced, div(chi sigma)) the stress the grid sees is not the adjoint of the node
 /// velocity, and the elastic-wall cavity's wall kept creeping (max |u| in the wall 9.0e-5
-/// at 101^2, t = 69.6; README "ZFM back-end" has the figures of both transfers).
+/// at 101^2, t = 69.6; zfm/README.md has the figures of both transfers).
 ///
 /// The adjoint is taken of the interpolation from the cells and of the wall ghosts
 /// (odd at a no-slip wall, odd in the normal component at a free-slip wall or the axis,

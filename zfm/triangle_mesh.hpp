@@ -2,7 +2,7 @@
 /// \file triangle_mesh.hpp
 /// The ZFM solid's Lagrangian mesh: linear (P1) triangles carrying both the current node
 /// positions x and the reference positions X, and the per-element kinematics of
-/// METHOD.md eq. (5), (6).
+/// the SLS paper's eq. (5), (6).
 ///
 /// On a P1 triangle the deformation gradient is constant:
 ///   A = dx/dX = [x1 - x0, x2 - x0] [X1 - X0, X2 - X0]^-1,

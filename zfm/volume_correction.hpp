@@ -1,7 +1,6 @@
 #pragma once
 /// \file volume_correction.hpp
-/// ZFM's volume correction (Zhao, Freund & Moser 2008, section 2.4; METHOD.md "ZFM
-/// baseline"): the velocity interpolated from the MAC grid to the nodes is not exactly
+/// ZFM's volume correction (Zhao, Freund & Moser 2008, section 2.4): the velocity interpolated from the MAC grid to the nodes is not exactly
 /// divergence free, so after each advance the nodes get a correction displacement dx
 /// that minimizes the L2 norm of (det A - 1) over the mesh,
 ///

@@ -1,7 +1,7 @@
 #pragma once
 /// \file zfm_solid.hpp
 /// The Lagrangian finite-element baseline of Zhao, Freund & Moser (2008, J. Comput.
-/// Phys. 227; METHOD.md "ZFM baseline") behind the SolidModel seam.
+/// Phys. 227; the SLS paper, ZFM as its baseline) behind the SolidModel seam.
 ///
 /// Per body, a CGAL triangle mesh of the resting shape (mesh_generation.hpp; element
 /// size solid.mesh_size fluid spacings, minimum angle solid.mesh_min_angle) carrying the
