@@ -25,6 +25,21 @@ std::string to_string(BoundaryKind k) { return boundary_kind_names()[static_cast
 
 namespace {
 
+/// Calls f(i, j) for each ghost of an ni x nj interior padded by G, row by row: the frame
+/// only (the interior is ni nj of the (ni + 2G)(nj + 2G) slots, and the extensions fill
+/// ghosts once a sweep).
+template <class F>
+void for_each_ghost(int ni, int nj, int G, F&& f) {
+  for (int j = -G; j < nj + G; ++j) {
+    if (j < 0 || j >= nj) {
+      for (int i = -G; i < ni + G; ++i) f(i, j);
+      continue;
+    }
+    for (int i = -G; i < 0; ++i) f(i, j);
+    for (int i = ni; i < ni + G; ++i) f(i, j);
+  }
+}
+
 GhostImage compose(const GhostImage& outer, const GhostImage& inner) {
   // outer maps the ghost onto the point `inner` was asked for; inner maps that further.
   return {inner.i, inner.j, outer.sign * inner.sign, outer.sign * inner.offset + outer.offset};
@@ -152,28 +167,21 @@ void BoundaryConditions::fill_ghosts(VelocityField& vel, double t) const {
     if (!v_is_unknown(i, 0) && !periodic_y()) v(i, 0) = 0.0;
     if (!v_is_unknown(i, grid_.ny)) v(i, grid_.ny) = periodic_y() ? v(i, 0) : 0.0;
   }
-  for (int j = -G; j < u.nj() + G; ++j)
-    for (int i = -G; i < u.ni() + G; ++i) {
-      if (i >= 0 && i < u.ni() && j >= 0 && j < u.nj()) continue;
-      GhostImage g = resolve_u(i, j, t);
-      u(i, j) = g.sign * u(g.i, g.j) + g.offset;
-    }
-  for (int j = -G; j < v.nj() + G; ++j)
-    for (int i = -G; i < v.ni() + G; ++i) {
-      if (i >= 0 && i < v.ni() && j >= 0 && j < v.nj()) continue;
-      GhostImage g = resolve_v(i, j, t);
-      v(i, j) = g.sign * v(g.i, g.j) + g.offset;
-    }
+  for_each_ghost(u.ni(), u.nj(), G, [&](int i, int j) {
+    GhostImage g = resolve_u(i, j, t);
+    u(i, j) = g.sign * u(g.i, g.j) + g.offset;
+  });
+  for_each_ghost(v.ni(), v.nj(), G, [&](int i, int j) {
+    GhostImage g = resolve_v(i, j, t);
+    v(i, j) = g.sign * v(g.i, g.j) + g.offset;
+  });
 }
 
 void BoundaryConditions::fill_ghosts(CellField& c) const {
-  const int G = CellField::ghost;
-  for (int j = -G; j < c.nj() + G; ++j)
-    for (int i = -G; i < c.ni() + G; ++i) {
-      if (i >= 0 && i < c.ni() && j >= 0 && j < c.nj()) continue;
-      GhostImage g = resolve_cell(i, j);
-      c(i, j) = c(g.i, g.j);
-    }
+  for_each_ghost(c.ni(), c.nj(), CellField::ghost, [&](int i, int j) {
+    GhostImage g = resolve_cell(i, j);
+    c(i, j) = c(g.i, g.j);
+  });
 }
 
 bool BoundaryConditions::time_dependent() const {
