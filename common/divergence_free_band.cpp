@@ -53,7 +53,46 @@ constexpr double fixed_weight = 1e6;  ///< the faces that carry the fluid's (or 
 
 }  // namespace
 
-void make_band_divergence_free(const Grid& g, const BoundaryConditions& bc, const VelocityField& fluid,
+/// The last matrix and its factor: reused while the matrix is the same.
+struct DivergenceFreeBand::Factor {
+  SparseMatrix matrix;
+  Eigen::CholmodSupernodalLLT<SparseMatrix> llt;
+  bool analysed = false;
+  int factorizations = 0;
+
+  static bool same_pattern(const SparseMatrix& a, const SparseMatrix& b) {
+    return a.rows() == b.rows() && a.nonZeros() == b.nonZeros() &&
+           std::equal(a.outerIndexPtr(), a.outerIndexPtr() + a.outerSize() + 1, b.outerIndexPtr()) &&
+           std::equal(a.innerIndexPtr(), a.innerIndexPtr() + a.nonZeros(), b.innerIndexPtr());
+  }
+  /// Factors `a` unless it equals the last matrix: a new pattern is analysed first.
+  void prepare(SparseMatrix&& a) {
+    const bool pattern = analysed && same_pattern(a, matrix);
+    if (pattern && std::equal(a.valuePtr(), a.valuePtr() + a.nonZeros(), matrix.valuePtr())) return;
+    matrix = std::move(a);
+    if (!pattern) llt.analyzePattern(matrix);
+    analysed = true;
+    llt.factorize(matrix);
+    ++factorizations;
+    if (llt.info() != Eigen::Success) {
+      analysed = false;
+      throw std::runtime_error("divergence-free band: CHOLMOD could not factor the fit's graph Laplacian");
+    }
+  }
+};
+
+DivergenceFreeBand::DivergenceFreeBand() : factor_(std::make_unique<Factor>()) {}
+DivergenceFreeBand::~DivergenceFreeBand() = default;
+DivergenceFreeBand::DivergenceFreeBand(DivergenceFreeBand&&) noexcept = default;
+DivergenceFreeBand& DivergenceFreeBand::operator=(DivergenceFreeBand&&) noexcept = default;
+int DivergenceFreeBand::factorizations() const { return factor_->factorizations; }
+
+void make_band_divergence_free(const Grid& grid, const BoundaryConditions& bc, const VelocityField& fluid,
+                               const CellField& phi_s, double outside, CellField& uc, CellField& vc) {
+  DivergenceFreeBand().apply(grid, bc, fluid, phi_s, outside, uc, vc);
+}
+
+void DivergenceFreeBand::apply(const Grid& g, const BoundaryConditions& bc, const VelocityField& fluid,
                                const CellField& phi_s, double outside, CellField& uc, CellField& vc) {
   const double h = g.min_spacing(), inner = -2.0 * h, outer = outside * h;
   BandIndex index(g, bc);
@@ -132,10 +171,8 @@ void make_band_divergence_free(const Grid& g, const BoundaryConditions& bc, cons
   SparseMatrix a(n, n);
   a.setFromTriplets(t.begin(), t.end());
   use_one_library_thread();
-  Eigen::CholmodSupernodalLLT<SparseMatrix> llt(a);
-  if (llt.info() != Eigen::Success)
-    throw std::runtime_error("divergence-free band: CHOLMOD could not factor the fit's graph Laplacian");
-  const Vector psi = llt.solve(rhs);
+  factor_->prepare(std::move(a));
+  const Vector psi = factor_->llt.solve(rhs);
 
   auto xface_velocity = [&](int i, int j) {
     if (index.xface_on_boundary(i) && xface_fixed(i, j)) return fluid.u(i, j);

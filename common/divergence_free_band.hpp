@@ -36,14 +36,40 @@
 /// its node divergence vanishes. For a linear velocity (rigid motion), the extension is
 /// exact, psi is quadratic and fits it exactly, so rigid motion is left as it was.
 /// Cells inside, and cells beyond the band, keep the velocity they came with.
+///
+/// The matrix depends on the band's cells and on which faces are fixed, not on the
+/// velocity, so while the interface stays in the same cells it is the same from step to
+/// step: DivergenceFreeBand keeps its factor and then only solves (the elastic-wall
+/// cavity at 201^2: the fit 5.7 ms a step with a factorization each step).
+#include <memory>
+
 #include "boundary.hpp"
 #include "fields.hpp"
 
 namespace fsiv {
 
-/// Replaces (uc, vc) in the cells with 0 <= phi_s < outside * min spacing by the cell
-/// averages of the best divergence-free fit described above; `fluid` is the MAC
-/// velocity with its boundary values set. Throws std::runtime_error if CHOLMOD fails.
+class DivergenceFreeBand {
+ public:
+  DivergenceFreeBand();
+  ~DivergenceFreeBand();
+  DivergenceFreeBand(DivergenceFreeBand&&) noexcept;
+  DivergenceFreeBand& operator=(DivergenceFreeBand&&) noexcept;
+
+  /// Replaces (uc, vc) in the cells with 0 <= phi_s < outside * min spacing by the cell
+  /// averages of the best divergence-free fit described above; `fluid` is the MAC
+  /// velocity with its boundary values set. Refactors only when the fit's matrix
+  /// changed since the last call. Throws std::runtime_error if CHOLMOD fails.
+  void apply(const Grid& grid, const BoundaryConditions& bc, const VelocityField& fluid, const CellField& phi_s,
+             double outside, CellField& uc, CellField& vc);
+  /// How many times the matrix was factored (numerically) so far.
+  int factorizations() const;
+
+ private:
+  struct Factor;
+  std::unique_ptr<Factor> factor_;
+};
+
+/// The fit once, without a kept factor.
 void make_band_divergence_free(const Grid& grid, const BoundaryConditions& bc, const VelocityField& fluid,
                                const CellField& phi_s, double outside, CellField& uc, CellField& vc);
 

@@ -110,6 +110,7 @@
 #include <limits>
 #include <vector>
 
+#include "divergence_free_band.hpp"
 #include "level_set.hpp"
 #include "scene.hpp"
 #include "solid_coupling.hpp"
@@ -154,6 +155,7 @@ class SlsSolid final : public SolidModel {
     /// the smallest density under the coupling force at the last add_coupling_force
     /// (min_density_in_solid), for the elastic term of eq. (29) (elastic_dt)
     mutable double rho_seen = 1.0;
+    DivergenceFreeBand fit;  ///< the map's divergence-free velocity outside, its factor kept
   };
   double reference_distance(const Body& b, double X, double Y) const;
   /// How far inside the extensions start with extend_from = "core": eps, or half the

@@ -36,7 +36,7 @@ ZfmSolid::ZfmSolid(const Scene& scene)
     throw SceneError(scene.file, 0, "solid.coupling",
                      "the split form takes the stress; solid.transfer = \"spread\" carries nodal forces instead");
   for (const SolidBodySpec& spec : scene.solid_bodies) {
-    Body b{spec, {}, {}, {}, VolumeCorrector(0.02 * h_, VolumeMeasure::nodal), {}, 0, 0, CellField(grid_), CellStress(grid_), {}, {}, {}, 0, 0, 0};
+    Body b{spec, {}, {}, {}, VolumeCorrector(0.02 * h_, VolumeMeasure::nodal), {}, 0, 0, CellField(grid_), CellStress(grid_), {}, {}, {}, 0, 0, 0, 0, 1.0, {}};
     try {
       b.mesh = mesh_region(*spec.region, grid_, h_, settings_.min_angle);
     } catch (const std::runtime_error& e) {
@@ -280,7 +280,7 @@ void ZfmSolid::advance(const FluidState& state, double dt) {
       tools_.extend(b.phi_s, ue, band, 16, true);
       tools_.extend(b.phi_s, ve, band, 16, true);
       if (b.spec.divergence_free_outside > 0)
-        make_band_divergence_free(grid_, bc_, state.velocity, b.phi_s, b.spec.divergence_free_outside, ue, ve);
+        b.fit.apply(grid_, bc_, state.velocity, b.phi_s, b.spec.divergence_free_outside, ue, ve);
       std::vector<Point2> velocity(m.nodes());
       auto constrained = [&](size_t n, Point2 u) {
         auto fixed = held(m.side[n]);

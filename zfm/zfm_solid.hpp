@@ -115,6 +115,7 @@
 #include <functional>
 #include <vector>
 
+#include "divergence_free_band.hpp"
 #include "level_set.hpp"
 #include "scene.hpp"
 #include "solid_coupling.hpp"
@@ -173,6 +174,7 @@ class ZfmSolid final : public SolidModel {
     /// the smallest density under the coupling force at the last add_coupling_force
     /// (min_density_in_solid), for the elastic term of eq. (29) (elastic_dt)
     mutable double rho_seen = 1.0;
+    DivergenceFreeBand fit;  ///< the nodes' divergence-free velocity outside, its factor kept
   };
   void set_topology(Body& b) const;
   void refresh(Body& b);
