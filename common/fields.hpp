@@ -87,6 +87,46 @@ void for_each_cell(const Grid& g, F&& f) {
     for (int i = 0; i < g.nx; ++i) f(i, j);
 }
 
+/// A subset of a grid's cells, held as runs of consecutive i along each row j and visited
+/// in for_each_cell's order: the cells near an interface that a band-limited kernel
+/// visits, so that its cost follows the band rather than the domain.
+class CellRegion {
+ public:
+  /// The cells (i, j) of g for which keep(i, j) holds.
+  template <class Keep>
+  static CellRegion where(const Grid& g, Keep&& keep) {
+    CellRegion r;
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        if (!keep(i, j)) continue;
+        if (r.runs_.empty() || r.runs_.back().j != j || r.runs_.back().i_end != i) r.runs_.push_back({j, i, i});
+        ++r.runs_.back().i_end;
+        ++r.cells_;
+      }
+    return r;
+  }
+  template <class F>
+  void for_each(F&& f) const {
+    for (const Run& run : runs_)
+      for (int i = run.i_begin; i < run.i_end; ++i) f(i, run.j);
+  }
+  size_t size() const { return cells_; }
+
+ private:
+  struct Run {
+    int j, i_begin, i_end;
+  };
+  std::vector<Run> runs_;
+  size_t cells_ = 0;
+};
+
+/// Calls f(i, j) for the cells of `region`, or for every interior cell if it is null.
+template <class F>
+void for_each_cell(const Grid& g, const CellRegion* region, F&& f) {
+  if (region) region->for_each(f);
+  else for_each_cell(g, f);
+}
+
 /// Velocity on the MAC grid: u on x-faces, v on y-faces (u_r, u_z when axisymmetric).
 struct VelocityField {
   XFaceField u;

@@ -39,9 +39,9 @@ void cell_velocity(const Grid& grid, const VelocityField& vel, CellField& uc, Ce
   });
 }
 
-void LevelSetTools::transport_rate(const CellField& phi, const CellField& uc, const CellField& vc,
-                                   CellField& rate) const {
-  for_each_cell(grid_, [&](int i, int j) {
+void LevelSetTools::transport_rate(const CellField& phi, const CellField& uc, const CellField& vc, CellField& rate,
+                                   const CellRegion* region) const {
+  for_each_cell(grid_, region, [&](int i, int j) {
     double u = uc(i, j), v = vc(i, j), qx[7], qy[7];
     for (int k = 0; k < 7; ++k) {
       qx[k] = phi(i - 3 + k, j);
@@ -52,28 +52,28 @@ void LevelSetTools::transport_rate(const CellField& phi, const CellField& uc, co
 }
 
 void LevelSetTools::advect(CellField& phi, const VelocityAt& velocity, double t, double dt, const CellField* source,
-                           const GhostFill& fill) const {
+                           const GhostFill& fill, const CellRegion* region) const {
   const GhostFill ghosts = fill ? fill : GhostFill([this](CellField& f) { bc_.fill_ghosts(f); });
   CellField uc(grid_), vc(grid_), rate(grid_), phi0 = phi, stage = phi;
   auto rk_stage = [&](double time, CellField& in) {
     velocity(time, uc, vc);
     ghosts(in);
-    transport_rate(in, uc, vc, rate);
-    if (source) for_each_cell(grid_, [&](int i, int j) { rate(i, j) += (*source)(i, j); });
+    transport_rate(in, uc, vc, rate, region);
+    if (source) for_each_cell(grid_, region, [&](int i, int j) { rate(i, j) += (*source)(i, j); });
   };
   rk_stage(t, phi);  // phi1 = phi0 + dt L(phi0)
-  for_each_cell(grid_, [&](int i, int j) { stage(i, j) = phi0(i, j) + dt * rate(i, j); });
+  for_each_cell(grid_, region, [&](int i, int j) { stage(i, j) = phi0(i, j) + dt * rate(i, j); });
   rk_stage(t + dt, stage);  // phi2 = 3/4 phi0 + 1/4 (phi1 + dt L(phi1))
-  for_each_cell(grid_, [&](int i, int j) { stage(i, j) = 0.75 * phi0(i, j) + 0.25 * (stage(i, j) + dt * rate(i, j)); });
+  for_each_cell(grid_, region, [&](int i, int j) { stage(i, j) = 0.75 * phi0(i, j) + 0.25 * (stage(i, j) + dt * rate(i, j)); });
   rk_stage(t + 0.5 * dt, stage);  // phi = 1/3 phi0 + 2/3 (phi2 + dt L(phi2))
-  for_each_cell(grid_, [&](int i, int j) { phi(i, j) = phi0(i, j) / 3.0 + 2.0 / 3.0 * (stage(i, j) + dt * rate(i, j)); });
+  for_each_cell(grid_, region, [&](int i, int j) { phi(i, j) = phi0(i, j) / 3.0 + 2.0 / 3.0 * (stage(i, j) + dt * rate(i, j)); });
   ghosts(phi);
 }
 
-void LevelSetTools::reinit_rate(const CellField& phi, const CellField& phi0, const CellField& distance0,
-                                CellField& rate) const {
+void LevelSetTools::reinit_rate(const CellField& phi, const CellField& phi0, const CellField& distance0, CellField& rate,
+                                const CellRegion* region) const {
   const double h = grid_.min_spacing();
-  for_each_cell(grid_, [&](int i, int j) {
+  for_each_cell(grid_, region, [&](int i, int j) {
     if (!std::isnan(distance0(i, j))) {  // next to the interface: Russo-Smereka
       rate(i, j) = -(sign(phi0(i, j)) * std::fabs(phi(i, j)) - distance0(i, j)) / h;
       return;
@@ -87,14 +87,13 @@ void LevelSetTools::reinit_rate(const CellField& phi, const CellField& phi0, con
   });
 }
 
-void LevelSetTools::reinitialize(CellField& phi, int iterations, bool subcell_fix) const {
+void LevelSetTools::reinitialize(CellField& phi, int iterations, bool subcell_fix, const CellRegion* region) const {
   bc_.fill_ghosts(phi);
   const CellField phi0 = phi;
   // Estimated distance to the interface of the cells beside it (Russo & Smereka 2000):
   // phi0 over the largest of the central and one-sided slopes.
   CellField distance0(grid_, std::numeric_limits<double>::quiet_NaN());
-  for_each_cell(grid_, [&](int i, int j) {
-    if (!subcell_fix) return;
+  if (subcell_fix) for_each_cell(grid_, region, [&](int i, int j) {
     double p = phi0(i, j);
     bool beside = p * phi0(i + 1, j) < 0 || p * phi0(i - 1, j) < 0 || p * phi0(i, j + 1) < 0 || p * phi0(i, j - 1) < 0;
     if (!beside) return;
@@ -108,11 +107,12 @@ void LevelSetTools::reinitialize(CellField& phi, int iterations, bool subcell_fi
   CellField rate(grid_), start(grid_), stage(grid_);
   for (int it = 0; it < iterations; ++it) {
     start = phi;
-    reinit_rate(phi, phi0, distance0, rate);
-    for_each_cell(grid_, [&](int i, int j) { stage(i, j) = start(i, j) + dtau * rate(i, j); });
+    stage = phi;
+    reinit_rate(phi, phi0, distance0, rate, region);
+    for_each_cell(grid_, region, [&](int i, int j) { stage(i, j) = start(i, j) + dtau * rate(i, j); });
     bc_.fill_ghosts(stage);
-    reinit_rate(stage, phi0, distance0, rate);
-    for_each_cell(grid_, [&](int i, int j) { phi(i, j) = 0.5 * (start(i, j) + stage(i, j) + dtau * rate(i, j)); });
+    reinit_rate(stage, phi0, distance0, rate, region);
+    for_each_cell(grid_, region, [&](int i, int j) { phi(i, j) = 0.5 * (start(i, j) + stage(i, j) + dtau * rate(i, j)); });
     bc_.fill_ghosts(phi);
   }
 }

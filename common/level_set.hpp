@@ -48,11 +48,14 @@ class LevelSetTools {
   using GhostFill = std::function<void(CellField& f)>;
   /// One SSP-RK3 step of the transport equation from t to t + dt; with `source`, of
   /// dphi/dt + u . grad phi = source (held over the step).
+  /// With `region`, only its cells are updated; the others keep their values and serve
+  /// the stencils as they are.
   void advect(CellField& phi, const VelocityAt& velocity, double t, double dt, const CellField* source = nullptr,
-              const GhostFill& fill = {}) const;
+              const GhostFill& fill = {}, const CellRegion* region = nullptr) const;
   /// `iterations` pseudo-time steps of the re-initialization equation; with
-  /// `subcell_fix` the cells beside the interface relax to their distance from it.
-  void reinitialize(CellField& phi, int iterations, bool subcell_fix) const;
+  /// `subcell_fix` the cells beside the interface relax to their distance from it; with
+  /// `region`, only its cells move.
+  void reinitialize(CellField& phi, int iterations, bool subcell_fix, const CellRegion* region = nullptr) const;
   /// kappa of eq. (15) at each cell; with `at_interface`, that of the zero contour at
   /// the foot of the cell's normal (capped at 1/dx either way).
   void curvature(const CellField& phi, CellField& kappa, bool at_interface = false) const;
@@ -69,8 +72,10 @@ class LevelSetTools {
   double distance_defect(const CellField& phi, double width) const;
 
  private:
-  void transport_rate(const CellField& phi, const CellField& uc, const CellField& vc, CellField& rate) const;
-  void reinit_rate(const CellField& phi, const CellField& phi0, const CellField& distance0, CellField& rate) const;
+  void transport_rate(const CellField& phi, const CellField& uc, const CellField& vc, CellField& rate,
+                      const CellRegion* region) const;
+  void reinit_rate(const CellField& phi, const CellField& phi0, const CellField& distance0, CellField& rate,
+                   const CellRegion* region) const;
   Grid grid_;
   BoundaryConditions bc_;
 };

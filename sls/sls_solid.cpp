@@ -41,7 +41,7 @@ SlsSolid::SlsSolid(const Scene& scene)
   if (split_coupling_ && grid_.axisymmetric())
     throw SceneError(scene.file, 0, "solid.coupling", "the split form is planar only; use \"conservative\"");
   for (const SolidBodySpec& spec : scene.solid_bodies) {
-    Body b{spec, CellField(grid_), CellField(grid_), CellField(grid_), {}, 0, 0, 0, 0, 0};
+    Body b{spec, CellField(grid_), CellField(grid_), CellField(grid_), {}, 0, 0, 0, 0, 0, 1.0, {}};
     b.fine_nx = grid_.nx * spec.reference_refinement;
     b.fine_ny = grid_.ny * spec.reference_refinement;
     b.fine_dx = grid_.dx / spec.reference_refinement;
@@ -106,7 +106,22 @@ void SlsSolid::update_signed_distance(Body& b, bool keep_far, double max_move) c
     if (keep_far && old > 0) phi = std::max(phi, old - max_move);
     b.phi_s(i, j) = phi;
   });
-  tools_.reinitialize(b.phi_s, 4, false);  // phi0(X) is a distance only where the map is isometric
+  // phi0(X) is a distance only where the map is isometric. The re-initialization runs
+  // over the band and a margin, where phi_s is read as a distance.
+  const double h = grid_.min_spacing(), reach = (b.spec.band_cells + 4) * h;
+  const CellRegion near = CellRegion::where(grid_, [&](int i, int j) { return std::fabs(b.phi_s(i, j)) < reach; });
+  tools_.reinitialize(b.phi_s, 4, false, &near);
+  if (!keep_far) return;
+  // A cell outside beyond it keeps its last value, lowered to a neighbour's plus the
+  // spacing where the solid has come nearer, so that it enters the re-initialized
+  // margin as the solid approaches (the solid moves less than a cell a step).
+  const CellField last = b.phi_s;
+  for_each_cell(grid_, [&](int i, int j) {
+    if (!(last(i, j) >= reach)) return;
+    const double nearest = std::min({last(i - 1, j) + grid_.dx, last(i + 1, j) + grid_.dx, last(i, j - 1) + grid_.dy,
+                                     last(i, j + 1) + grid_.dy});
+    b.phi_s(i, j) = std::min(last(i, j), nearest);
+  });
 }
 
 double SlsSolid::core_depth(const Body& b) const {
@@ -325,8 +340,8 @@ void SlsSolid::advance(const FluidState& state, double dt) {
     }
     if (b.spec.divergence_free_outside > 0) {
       Stopwatch sw(timings_.divergence_free);
-      make_band_divergence_free(grid_, bc_, state.velocity, velocity_source, b.spec.divergence_free_outside + depth / h,
-                                ue, ve);
+      b.fit.apply(grid_, bc_, state.velocity, velocity_source, b.spec.divergence_free_outside + depth / h,
+                  ue, ve);
     }
     auto velocity_at = [&](double, CellField& u, CellField& v) {
       u = ue;
@@ -334,8 +349,13 @@ void SlsSolid::advance(const FluidState& state, double dt) {
     };
     {
       Stopwatch sw(timings_.map_advection);
-      tools_.advect(b.xi_x, velocity_at, state.t, dt, &ue, radial_linear);
-      tools_.advect(b.xi_y, velocity_at, state.t, dt, &ve, axial_linear);
+      // Beyond the band the map is reset below. The cells within it, and one beyond where
+      // the extension reads, depend through the three stages' WENO stencils on cells up to
+      // six more away: tracked that far, they get the values a whole-grid update gives.
+      const CellRegion tracked =
+          CellRegion::where(grid_, [&](int i, int j) { return b.phi_s(i, j) < band + 8 * h; });
+      tools_.advect(b.xi_x, velocity_at, state.t, dt, &ue, radial_linear, &tracked);
+      tools_.advect(b.xi_y, velocity_at, state.t, dt, &ve, axial_linear, &tracked);
     }
     {
       Stopwatch sw(timings_.map_extension);
