@@ -110,6 +110,9 @@ class CellRegion {
     for (const Run& run : runs_)
       for (int i = run.i_begin; i < run.i_end; ++i) f(i, run.j);
   }
+  /// The same with the runs split over the kernels' threads (parallel.hpp).
+  template <class F>
+  void parallel_for_each(F&& f) const;
   size_t size() const { return cells_; }
 
  private:

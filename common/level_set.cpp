@@ -7,6 +7,7 @@
 
 #include "fluid_model.hpp"
 #include "level_set_kernels.hpp"
+#include "parallel.hpp"
 
 namespace fsiv {
 
@@ -33,7 +34,7 @@ double to_zero_contour(double k, double d) { return k / std::min(2.0, std::max(0
 }  // namespace
 
 void cell_velocity(const Grid& grid, const VelocityField& vel, CellField& uc, CellField& vc) {
-  for_each_cell(grid, [&](int i, int j) {
+  parallel_for_each_cell(grid, [&](int i, int j) {
     uc(i, j) = 0.5 * (vel.u(i, j) + vel.u(i + 1, j));
     vc(i, j) = 0.5 * (vel.v(i, j) + vel.v(i, j + 1));
   });
@@ -41,7 +42,7 @@ void cell_velocity(const Grid& grid, const VelocityField& vel, CellField& uc, Ce
 
 void LevelSetTools::transport_rate(const CellField& phi, const CellField& uc, const CellField& vc, CellField& rate,
                                    const CellRegion* region) const {
-  for_each_cell(grid_, region, [&](int i, int j) {
+  parallel_for_each_cell(grid_, region, [&](int i, int j) {
     double u = uc(i, j), v = vc(i, j), qx[7], qy[7];
     for (int k = 0; k < 7; ++k) {
       qx[k] = phi(i - 3 + k, j);
@@ -59,21 +60,21 @@ void LevelSetTools::advect(CellField& phi, const VelocityAt& velocity, double t,
     velocity(time, uc, vc);
     ghosts(in);
     transport_rate(in, uc, vc, rate, region);
-    if (source) for_each_cell(grid_, region, [&](int i, int j) { rate(i, j) += (*source)(i, j); });
+    if (source) parallel_for_each_cell(grid_, region, [&](int i, int j) { rate(i, j) += (*source)(i, j); });
   };
   rk_stage(t, phi);  // phi1 = phi0 + dt L(phi0)
-  for_each_cell(grid_, region, [&](int i, int j) { stage(i, j) = phi0(i, j) + dt * rate(i, j); });
+  parallel_for_each_cell(grid_, region, [&](int i, int j) { stage(i, j) = phi0(i, j) + dt * rate(i, j); });
   rk_stage(t + dt, stage);  // phi2 = 3/4 phi0 + 1/4 (phi1 + dt L(phi1))
-  for_each_cell(grid_, region, [&](int i, int j) { stage(i, j) = 0.75 * phi0(i, j) + 0.25 * (stage(i, j) + dt * rate(i, j)); });
+  parallel_for_each_cell(grid_, region, [&](int i, int j) { stage(i, j) = 0.75 * phi0(i, j) + 0.25 * (stage(i, j) + dt * rate(i, j)); });
   rk_stage(t + 0.5 * dt, stage);  // phi = 1/3 phi0 + 2/3 (phi2 + dt L(phi2))
-  for_each_cell(grid_, region, [&](int i, int j) { phi(i, j) = phi0(i, j) / 3.0 + 2.0 / 3.0 * (stage(i, j) + dt * rate(i, j)); });
+  parallel_for_each_cell(grid_, region, [&](int i, int j) { phi(i, j) = phi0(i, j) / 3.0 + 2.0 / 3.0 * (stage(i, j) + dt * rate(i, j)); });
   ghosts(phi);
 }
 
 void LevelSetTools::reinit_rate(const CellField& phi, const CellField& phi0, const CellField& distance0, CellField& rate,
                                 const CellRegion* region) const {
   const double h = grid_.min_spacing();
-  for_each_cell(grid_, region, [&](int i, int j) {
+  parallel_for_each_cell(grid_, region, [&](int i, int j) {
     if (!std::isnan(distance0(i, j))) {  // next to the interface: Russo-Smereka
       rate(i, j) = -(sign(phi0(i, j)) * std::fabs(phi(i, j)) - distance0(i, j)) / h;
       return;
@@ -93,7 +94,7 @@ void LevelSetTools::reinitialize(CellField& phi, int iterations, bool subcell_fi
   // Estimated distance to the interface of the cells beside it (Russo & Smereka 2000):
   // phi0 over the largest of the central and one-sided slopes.
   CellField distance0(grid_, std::numeric_limits<double>::quiet_NaN());
-  if (subcell_fix) for_each_cell(grid_, region, [&](int i, int j) {
+  if (subcell_fix) parallel_for_each_cell(grid_, region, [&](int i, int j) {
     double p = phi0(i, j);
     bool beside = p * phi0(i + 1, j) < 0 || p * phi0(i - 1, j) < 0 || p * phi0(i, j + 1) < 0 || p * phi0(i, j - 1) < 0;
     if (!beside) return;
@@ -109,10 +110,10 @@ void LevelSetTools::reinitialize(CellField& phi, int iterations, bool subcell_fi
     start = phi;
     stage = phi;
     reinit_rate(phi, phi0, distance0, rate, region);
-    for_each_cell(grid_, region, [&](int i, int j) { stage(i, j) = start(i, j) + dtau * rate(i, j); });
+    parallel_for_each_cell(grid_, region, [&](int i, int j) { stage(i, j) = start(i, j) + dtau * rate(i, j); });
     bc_.fill_ghosts(stage);
     reinit_rate(stage, phi0, distance0, rate, region);
-    for_each_cell(grid_, region, [&](int i, int j) { phi(i, j) = 0.5 * (start(i, j) + stage(i, j) + dtau * rate(i, j)); });
+    parallel_for_each_cell(grid_, region, [&](int i, int j) { phi(i, j) = 0.5 * (start(i, j) + stage(i, j) + dtau * rate(i, j)); });
     bc_.fill_ghosts(phi);
   }
 }
@@ -146,7 +147,6 @@ void LevelSetTools::curvature(const CellField& phi, CellField& kappa, bool at_in
 void LevelSetTools::extend(const CellField& phi, CellField& q, double band, int iterations, bool linear,
                            const GhostFill& fill) const {
   const GhostFill ghosts = fill ? fill : GhostFill([this](CellField& f) { bc_.fill_ghosts(f); });
-  const double dtau = 0.5 * grid_.min_spacing();
   auto normal = [&](int i, int j, double& nx, double& ny) {
     nx = (phi(i + 1, j) - phi(i - 1, j)) / (2 * grid_.dx);
     ny = (phi(i, j + 1) - phi(i, j - 1)) / (2 * grid_.dy);
@@ -166,17 +166,43 @@ void LevelSetTools::extend(const CellField& phi, CellField& q, double band, int 
     double nx, ny;
     if (phi(i, j) >= 0 && phi(i, j) < band && normal(i, j, nx, ny)) cells.push_back({i, j, nx, ny});
   });
-  std::vector<double> next(cells.size());
-  // One Jacobi sweep of dq/dtau + n . grad q = rhs in the band, upwind from the inside.
-  auto sweep = [&](CellField& f, const CellField* rhs) {
-    ghosts(f);
-    for (size_t k = 0; k < cells.size(); ++k) {
-      const auto [i, j, nx, ny] = cells[k];
-      double fx = nx > 0 ? (f(i, j) - f(i - 1, j)) / grid_.dx : (f(i + 1, j) - f(i, j)) / grid_.dx;
-      double fy = ny > 0 ? (f(i, j) - f(i, j - 1)) / grid_.dy : (f(i, j + 1) - f(i, j)) / grid_.dy;
-      next[k] = f(i, j) - dtau * (nx * fx + ny * fy - (rhs ? (*rhs)(i, j) : 0.0));
+  // Rows of the band (cells is row-major), for the sweeps that run a row backwards.
+  std::vector<size_t> row_start{0};
+  for (size_t k = 1; k < cells.size(); ++k)
+    if (cells[k].j != cells[k - 1].j) row_start.push_back(k);
+  row_start.push_back(cells.size());
+  // The steady upwind equation n . grad q = rhs at a band cell, solved for the cell,
+  //   q = (|nx| / dx q_upwind-x + |ny| / dy q_upwind-y + rhs) / (|nx| / dx + |ny| / dy),
+  // by Gauss-Seidel sweeps in the four orders of i and j (fast sweeping, Zhao 2005): each
+  // order carries the values along the normals of one quadrant, so a round of four
+  // reaches the whole band where pseudo-time steps of dx / 2 needed two per cell of
+  // width. Rounds repeat until a round changes no value by more than 1e-10 of the
+  // band's largest (two to four rounds on the elastic-wall cavity).
+  auto relax = [&](CellField& f, const CellField* rhs, size_t k) {
+    const auto [i, j, nx, ny] = cells[k];
+    const double ax = std::fabs(nx) / grid_.dx, ay = std::fabs(ny) / grid_.dy;
+    const double up_x = nx > 0 ? f(i - 1, j) : f(i + 1, j), up_y = ny > 0 ? f(i, j - 1) : f(i, j + 1);
+    const double value = (ax * up_x + ay * up_y + (rhs ? (*rhs)(i, j) : 0.0)) / (ax + ay);
+    const double change = std::fabs(value - f(i, j));
+    f(i, j) = value;
+    return change;
+  };
+  auto solve = [&](CellField& f, const CellField* rhs) {
+    const size_t rows = row_start.size() - 1;
+    for (int round = 0; round < std::max(1, iterations / 4); ++round) {
+      double change = 0, largest = 0;
+      for (int order = 0; order < 4; ++order) {
+        ghosts(f);
+        const bool rows_up = order % 2 == 0, cells_right = order < 2;
+        for (size_t r = 0; r < rows; ++r) {
+          const size_t row = rows_up ? r : rows - 1 - r, begin = row_start[row], end = row_start[row + 1];
+          for (size_t c = 0; c < end - begin; ++c)
+            change = std::max(change, relax(f, rhs, cells_right ? begin + c : end - 1 - c));
+        }
+      }
+      for (const BandCell& c : cells) largest = std::max(largest, std::fabs(f(c.i, c.j)));
+      if (!(change > 1e-10 * largest)) break;
     }
-    for (size_t k = 0; k < cells.size(); ++k) f(cells[k].i, cells[k].j) = next[k];
   };
   CellField qn(grid_);
   if (linear) {  // the normal derivative inside, then extended constant
@@ -193,14 +219,17 @@ void LevelSetTools::extend(const CellField& phi, CellField& q, double band, int 
       if (phi(i2, j2) < 0) return s * (4 * q(i1, j1) - 3 * q(i, j) - q(i2, j2)) / (2 * h);
       return s * (q(i1, j1) - q(i, j)) / h;
     };
-    for_each_cell(grid_, [&](int i, int j) {
+    // Only the cells within a few spacings inside are read: a band cell's upwind
+    // neighbours and the wall ghosts beside it.
+    const double deepest = -3 * grid_.min_spacing();
+    parallel_for_each_cell(grid_, [&](int i, int j) {
       double nx, ny;
-      if (phi(i, j) < 0 && normal(i, j, nx, ny)) qn(i, j) = nx * slope(i, j, 1, 0, grid_.dx) + ny * slope(i, j, 0, 1, grid_.dy);
+      if (phi(i, j) < 0 && phi(i, j) > deepest && normal(i, j, nx, ny)) qn(i, j) = nx * slope(i, j, 1, 0, grid_.dx) + ny * slope(i, j, 0, 1, grid_.dy);
     });
-    for (int it = 0; it < iterations; ++it) sweep(qn, nullptr);
+    solve(qn, nullptr);
     ghosts(qn);
   }
-  for (int it = 0; it < iterations; ++it) sweep(q, linear ? &qn : nullptr);
+  solve(q, linear ? &qn : nullptr);
   ghosts(q);
 }
 

@@ -7,6 +7,7 @@
 
 #include "cli.hpp"
 #include "cli_commands.hpp"
+#include "parallel.hpp"
 #include "run_driver.hpp"
 #include "solid_factory.hpp"
 
@@ -20,6 +21,7 @@ struct RunArgs {
   std::string solid;
   std::string out;
   bool no_output = false, json = false, timings = false, quiet = false;
+  int threads = 0;  ///< 0: every core
 };
 
 std::string default_output(const std::string& scene) {
@@ -43,6 +45,7 @@ void print_timings(const RunSummary& s, const Simulation& sim) {
 }
 
 int run(const RunArgs& a) {
+  set_kernel_threads(a.threads);
   std::vector<std::string> sets = a.sets;
   if (!a.solid.empty()) sets.push_back("solid.backend=" + a.solid);
   std::unique_ptr<Simulation> sim;
@@ -119,6 +122,9 @@ CommandRunner add_run_command(CLI::App& app) {
   c->add_flag("--json", a->json, "Print the run summary as JSON");
   c->add_flag("--timings", a->timings, "Print the per-phase timing table and cell-steps per second");
   c->add_flag("--quiet", a->quiet, "Print nothing but errors");
+  c->add_option("--threads", a->threads,
+                "Threads for the cell kernels (default 0: every core; the result is the same bits on any number)")
+      ->check(CLI::Range(0, 1024));
   c->footer(
       "A progress line (step, t, dt, time left) shows on a terminal only. Exit codes: 0 ok, 1 a reference\n"
       "check in the scene failed, 2 bad input, 3 blow-up (the file keeps the last good state).");

@@ -8,6 +8,20 @@
 // Description:
 //   One executable with subcommands; `fsiv --help` and `fsiv SUBCOMMAND --help` list
 //   them and their options. See README.md for the scenes and the output layout.
+#include <unistd.h>
+
+#include <cstdlib>
+
 #include "cli.hpp"
 
-int main(int argc, char** argv) { return fsiv::cli_main(argc, argv); }
+int main(int argc, char** argv) {
+  // The kernels' threads must sleep while they wait, or runs side by side slow each
+  // other several times over (common/parallel.hpp). OpenMP reads its wait policy once,
+  // when it loads, so fsiv sets it and starts itself again; a policy the environment
+  // already gives is kept.
+  if (!std::getenv("OMP_WAIT_POLICY")) {
+    setenv("OMP_WAIT_POLICY", "passive", 1);
+    execv("/proc/self/exe", argv);  // returns only on failure: then run as we are
+  }
+  return fsiv::cli_main(argc, argv);
+}

@@ -1,5 +1,6 @@
 #include "study_runs.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -7,6 +8,7 @@
 #include <thread>
 
 #include "hdf5_file.hpp"
+#include "parallel.hpp"
 #include "process_pool.hpp"
 
 namespace fsiv {
@@ -23,11 +25,14 @@ std::string fsiv_executable() {
 
 std::vector<RunOutcome> run_requests(const std::vector<RunRequest>& requests, int jobs) {
   const std::string exe = fsiv_executable();
+  // The cores are shared among the runs at once.
+  const int at_once = std::max(1, std::min(jobs, static_cast<int>(requests.size())));
+  const std::string threads = std::to_string(std::max(1, available_cores() / at_once));
   std::vector<Job> work;
   for (const RunRequest& r : requests) {
     Job j;
     std::string stem = r.out.substr(0, r.out.rfind(".h5"));
-    j.argv = {exe, "run", r.scene, "--out", r.out, "--json"};
+    j.argv = {exe, "run", r.scene, "--out", r.out, "--json", "--threads", threads};
     if (!r.backend.empty()) j.argv.insert(j.argv.end(), {"--solid", r.backend});
     for (const auto& s : r.sets) j.argv.insert(j.argv.end(), {"--set", s});
     j.stdout_path = stem + ".run.json";

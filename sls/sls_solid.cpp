@@ -9,6 +9,7 @@
 
 #include "divergence_free_band.hpp"
 #include "fluid_model.hpp"
+#include "parallel.hpp"
 #include "phase_timer.hpp"
 
 namespace fsiv {
@@ -95,16 +96,22 @@ void SlsSolid::update_signed_distance(Body& b, bool keep_far, double max_move) c
   // outside cannot come nearer to the solid in one step than the solid moves, so its
   // phi_s may fall by at most max_move.
   const double far = 0.5 * b.spec.band_cells * grid_.min_spacing();
-  for_each_cell(grid_, [&](int i, int j) {
+  parallel_for_each_cell(grid_, [&](int i, int j) {
     const double old = b.phi_s(i, j);
     if (keep_far && old > far) return;
     double X = grid_.x_cell(i) - b.xi_x(i, j), Y = grid_.y_cell(j) - b.xi_y(i, j);
-    if (!std::isfinite(X) || !std::isfinite(Y))
-      throw std::runtime_error("SLS: the reference map of body '" + b.spec.name + "' is not finite at cell (" +
-                               std::to_string(i) + ", " + std::to_string(j) + ")");
+    if (!std::isfinite(X) || !std::isfinite(Y)) {  // reported below, outside the threads
+      b.phi_s(i, j) = std::numeric_limits<double>::quiet_NaN();
+      return;
+    }
     double phi = reference_distance(b, X, Y);
     if (keep_far && old > 0) phi = std::max(phi, old - max_move);
     b.phi_s(i, j) = phi;
+  });
+  for_each_cell(grid_, [&](int i, int j) {
+    if (std::isnan(b.phi_s(i, j)))
+      throw std::runtime_error("SLS: the reference map of body '" + b.spec.name + "' is not finite at cell (" +
+                               std::to_string(i) + ", " + std::to_string(j) + ")");
   });
   // phi0(X) is a distance only where the map is isometric. The re-initialization runs
   // over the band and a margin, where phi_s is read as a distance.
@@ -218,7 +225,7 @@ CellStress SlsSolid::stress(size_t k, const CellField& gx, const CellField& gy) 
   CellStress s(grid_);
   CellField &xx = s.xx, &yy = s.yy, &xy = s.xy, &tt = s.tt;
   const double mu = b.spec.shear_modulus;
-  for_each_cell(grid_, [&](int i, int j) {
+  parallel_for_each_cell(grid_, [&](int i, int j) {
     const auto [a11, a12, a21, a22] = inverse_gradient(grid_, gx, gy, i, j);
     PlaneStress p = neo_hookean(a11, a12, a21, a22, mu);
     xx(i, j) = p.xx;
@@ -243,13 +250,15 @@ CellStress SlsSolid::stress(size_t k, const CellField& gx, const CellField& gy) 
   // sigma_xy at the nodes (solid_coupling.hpp says why), from the same formula with the
   // gradient of xi differenced compactly over the node's four cells.
   NodeField& xn = s.xy_node.emplace(grid_);
-  for (int j = 0; j <= grid_.ny; ++j)
+  parallel_for(grid_.ny + 1, static_cast<std::ptrdiff_t>(grid_.nx + 1) * (grid_.ny + 1), [&](std::ptrdiff_t row) {
+    const int j = static_cast<int>(row);
     for (int i = 0; i <= grid_.nx; ++i) {
       auto ddx = [&](const CellField& f) { return (f(i, j) + f(i, j - 1) - f(i - 1, j) - f(i - 1, j - 1)) / (2 * grid_.dx); };
       auto ddy = [&](const CellField& f) { return (f(i, j) + f(i - 1, j) - f(i, j - 1) - f(i - 1, j - 1)) / (2 * grid_.dy); };
       double a11 = 1 - ddx(gx), a12 = -ddy(gx), a21 = -ddx(gy), a22 = 1 - ddy(gy);
       xn(i, j) = neo_hookean(a11, a12, a21, a22, mu).xy;
     }
+  });
   const double band = eps_ + 2 * grid_.min_spacing();
   double inside = 1.0;
   for_each_cell(grid_, [&](int i, int j) {

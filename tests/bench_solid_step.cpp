@@ -3,7 +3,12 @@
 //
 // Sample runs:
 //   build/tests/bench_solid_step
-//   build/tests/bench_solid_step --benchmark_filter='/101'
+//   build/tests/bench_solid_step --benchmark_filter='/101/'
+//   build/tests/bench_solid_step --benchmark_filter='disk'
+//
+// The second argument of each row is the kernels' thread count (common/parallel.hpp);
+// CHOLMOD and BLAS stay on one thread. Run it on an idle machine: the threads sleep when
+// they wait, but a busy core still delays each join.
 //
 // Each row reports the step's phase split (ms per step: "solid" is the solid's advance,
 // "coupling" its force on the fluid) and each back-end's own split. ZFM: node velocity
@@ -21,6 +26,7 @@
 
 #include "scene.hpp"
 #include "simulation.hpp"
+#include "parallel.hpp"
 #include "sls_solid.hpp"
 #include "solid_factory.hpp"
 #include "zfm_solid.hpp"
@@ -29,11 +35,29 @@ using namespace fsiv;
 
 namespace {
 
+void step_rows(benchmark::State& state, const Scene& sc);
+
 void wall_step(benchmark::State& state, const std::string& backend) {
   int n = static_cast<int>(state.range(0));
   std::string path = std::string(FSIV_SOURCE_DIR) + "/data/scenes/cavity_elastic_wall.toml";
   Scene sc = load_scene(path, {"grid.nx=" + std::to_string(n), "grid.ny=" + std::to_string(n),
                                "solid.backend=" + backend, "time.dt=" + std::to_string(1.4 / n)});
+  step_rows(state, sc);
+}
+
+/// A soft disk of radius 0.1 in the decaying vortex of a periodic unit box
+/// (disk_taylor_green.toml): the solid's band is a small part of the grid, so its cost
+/// should be too.
+void disk_step(benchmark::State& state, const std::string& backend) {
+  int n = static_cast<int>(state.range(0));
+  std::string path = std::string(FSIV_SOURCE_DIR) + "/data/scenes/disk_taylor_green.toml";
+  Scene sc = load_scene(path, {"grid.nx=" + std::to_string(n), "grid.ny=" + std::to_string(n),
+                               "solid.backend=" + backend, "solid.bodies.0.region.radius=0.1"});
+  step_rows(state, sc);
+}
+
+void step_rows(benchmark::State& state, const Scene& sc) {
+  set_kernel_threads(static_cast<int>(state.range(1)));
   Simulation sim(sc, make_solid(sc));
   for (int k = 0; k < 5; ++k) sim.step(sim.next_dt());  // past start-up: factors built
   const auto* zfm = dynamic_cast<const ZfmSolid*>(&sim.solid());
@@ -69,11 +93,19 @@ void wall_step(benchmark::State& state, const std::string& backend) {
                                                  {"zfm_transfer_ms", &ZfmTimings::transfer}}};
   if (sls) report(sls_parts, sls->timings(), sls_before);
   if (zfm) report(zfm_parts, zfm->timings(), before);
+  state.counters["Mcell_steps_per_s"] =
+      benchmark::Counter(static_cast<double>(sc.grid.cell_count()) * steps / 1e6, benchmark::Counter::kIsRate);
+  set_kernel_threads(1);
 }
 
 }  // namespace
 
-BENCHMARK_CAPTURE(wall_step, none, std::string("none"))->Arg(101)->Arg(201)->Arg(401)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(wall_step, sls, std::string("sls"))->Arg(101)->Arg(201)->Arg(401)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(wall_step, zfm, std::string("zfm"))->Arg(101)->Arg(201)->Arg(401)->Unit(benchmark::kMillisecond);
+// Rows: {cells across, kernel threads}.
+#define FSIV_ROWS ->ArgsProduct({{101, 201, 401}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime()
+BENCHMARK_CAPTURE(wall_step, none, std::string("none")) FSIV_ROWS;
+BENCHMARK_CAPTURE(wall_step, sls, std::string("sls")) FSIV_ROWS;
+BENCHMARK_CAPTURE(wall_step, zfm, std::string("zfm")) FSIV_ROWS;
+BENCHMARK_CAPTURE(disk_step, none, std::string("none"))->Args({256, 1})->Args({256, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(disk_step, sls, std::string("sls"))->Args({256, 1})->Args({256, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(disk_step, zfm, std::string("zfm"))->Args({256, 1})->Args({256, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_MAIN();
