@@ -42,7 +42,7 @@ SlsSolid::SlsSolid(const Scene& scene)
   if (split_coupling_ && grid_.axisymmetric())
     throw SceneError(scene.file, 0, "solid.coupling", "the split form is planar only; use \"conservative\"");
   for (const SolidBodySpec& spec : scene.solid_bodies) {
-    Body b{spec, CellField(grid_), CellField(grid_), CellField(grid_), {}, 0, 0, 0, 0, 0, 1.0, {}};
+    Body b{spec, CellField(grid_), CellField(grid_), CellField(grid_), {}, 0, 0, 0, 0, 0, 1.0, {}, CellStress(grid_)};
     b.fine_nx = grid_.nx * spec.reference_refinement;
     b.fine_ny = grid_.ny * spec.reference_refinement;
     b.fine_dx = grid_.dx / spec.reference_refinement;
@@ -64,6 +64,7 @@ SlsSolid::SlsSolid(const Scene& scene)
     b.volume0 = tools_.enclosed_volume(b.phi_s, eps_);
     b.rho_seen = spec.density;
     bodies_.push_back(std::move(b));
+    refresh_stress(bodies_.size() - 1);
   }
 }
 
@@ -215,9 +216,10 @@ std::array<CellField, 2> SlsSolid::displacement_with_ghosts(const Body& b) const
   return g;
 }
 
-CellStress SlsSolid::stress(size_t k) const {
+void SlsSolid::refresh_stress(size_t k) {
+  Stopwatch sw(timings_.stress);
   const std::array<CellField, 2> g = displacement_with_ghosts(bodies_[k]);
-  return stress(k, g[0], g[1]);
+  bodies_[k].sigma = stress(k, g[0], g[1]);
 }
 
 CellStress SlsSolid::stress(size_t k, const CellField& gx, const CellField& gy) const {
@@ -298,16 +300,13 @@ void SlsSolid::set_displacement(size_t k, const std::function<std::array<double,
     b.xi_y(i, j) = d[1];
   });
   update_signed_distance(b);
+  refresh_stress(k);
 }
 
 void SlsSolid::add_coupling_force(const FluidState& state, VelocityField& accel) const {
   for (size_t k = 0; k < bodies_.size(); ++k) {
     const Body& b = bodies_[k];
-    const CellStress s = [&] {
-      Stopwatch sw(timings_.stress);
-      return stress(k);
-    }();
-    add_coupling(grid_, bc_, s, b.phi_s, eps_, state.density, split_coupling_, accel);
+    add_coupling(grid_, bc_, b.sigma, b.phi_s, eps_, state.density, split_coupling_, accel);
     b.rho_seen = min_density_in_solid(grid_, b.phi_s, eps_, state.density, b.spec.density);
   }
 }
@@ -395,6 +394,7 @@ void SlsSolid::advance(const FluidState& state, double dt) {
     update_signed_distance(b, true, umax * dt + 0.25 * grid_.min_spacing());
     if (b.spec.volume_correction) restore_volume(b);
   }
+  for (size_t k = 0; k < bodies_.size(); ++k) refresh_stress(k);
 }
 
 double SlsSolid::resting_volume(const Body& b, const CellField& gx, const CellField& gy) const {
@@ -454,7 +454,7 @@ SolidDiagnostics SlsSolid::diagnostics(bool with_interface) const {
     v0 += b.volume0;
     const std::array<CellField, 2> g = displacement_with_ghosts(b);
     const CellField &gx = g[0], &gy = g[1];  // named references: lambdas capture them (C++17)
-    CellStress s = stress(k, gx, gy);
+    const CellStress& s = b.sigma;
     rest += resting_volume(b, gx, gy);
     for_each_cell(grid_, [&](int i, int j) {
       // W = (mu_s / 2)(tr(A A^T) - d) = (sigma_xx + sigma_yy + sigma_tt) / 2, weighted by chi

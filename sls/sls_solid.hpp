@@ -120,7 +120,7 @@ namespace fsiv {
 
 /// SLS's own split of its phases, seconds summed over the run (the benchmark reads it):
 /// the solid phase's velocity extension, divergence-free fit, map advection, map
-/// extension and new phi_s, and the coupling phase's stress.
+/// extension and new phi_s, and the stress (computed once per state, after the advance).
 struct SlsTimings {
   double velocity_extension = 0, divergence_free = 0, map_advection = 0, map_extension = 0, signed_distance = 0,
          stress = 0;
@@ -139,7 +139,7 @@ class SlsSolid final : public SolidModel {
   void write(Hdf5Group& snapshot) const override;
 
   /// Cauchy stress of body k at the cell centres: xx, yy, xy, and tt (hoop; 0 planar).
-  CellStress stress(size_t k) const;
+  const CellStress& stress(size_t k) const { return bodies_.at(k).sigma; }
   /// Sets body k's displacement xi(x, y) (tests, restarts) and its signed distance.
   void set_displacement(size_t k, const std::function<std::array<double, 2>(double, double)>& xi);
   const SlsTimings& timings() const { return timings_; }
@@ -156,7 +156,12 @@ class SlsSolid final : public SolidModel {
     /// (min_density_in_solid), for the elastic term of eq. (29) (elastic_dt)
     mutable double rho_seen = 1.0;
     DivergenceFreeBand fit;  ///< the map's divergence-free velocity outside, its factor kept
+    /// The stress of the current map, computed once a state (refresh_stress): the
+    /// diagnostics of a step and the coupling of the next one read the same state.
+    CellStress sigma;
   };
+  /// Recomputes body k's stress from its map (after any change of xi or phi_s).
+  void refresh_stress(size_t k);
   double reference_distance(const Body& b, double X, double Y) const;
   /// How far inside the extensions start with extend_from = "core": eps, or half the
   /// body's depth if it is thinner than 2 eps.

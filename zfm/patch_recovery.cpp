@@ -9,8 +9,13 @@ namespace fsiv {
 PatchRecovery::PatchRecovery(const TriangleMesh& m) : PatchRecovery(m, node_elements(m), boundary_edges(m)) {}
 
 PatchRecovery::PatchRecovery(const TriangleMesh& m, const std::vector<std::vector<int>>& around,
-                             const std::vector<std::array<int, 2>>& edges)
-    : weights_(m.nodes()) {
+                             const std::vector<std::array<int, 2>>& edges) {
+  update(m, around, edges);
+}
+
+void PatchRecovery::update(const TriangleMesh& m, const std::vector<std::vector<int>>& around,
+                           const std::vector<std::array<int, 2>>& edges) {
+  weights_.resize(m.nodes());
   std::vector<bool> on_boundary(m.nodes(), false);
   for (const auto& e : edges) on_boundary[e[0]] = on_boundary[e[1]] = true;
   std::vector<Point2> centroid(m.elements());
@@ -18,25 +23,34 @@ PatchRecovery::PatchRecovery(const TriangleMesh& m, const std::vector<std::vecto
     centroid[e] = (m.x[m.tri[e][0]] + m.x[m.tri[e][1]] + m.x[m.tri[e][2]]) / 3.0;
 
   for (size_t n = 0; n < m.nodes(); ++n) {
-    if (around[n].empty()) continue;
+    if (around[n].empty()) {
+      weights_[n].clear();
+      continue;
+    }
     // Fit over a patch; widen to the two-ring if the node is on the boundary or the
     // normal matrix is poorly conditioned.
     auto fit = [&](const std::vector<int>& patch) -> bool {
       double h = 0;
       for (int e : patch) h = std::max(h, (centroid[e] - m.x[n]).norm());
       if (patch.size() < 3 || h == 0) return false;
-      Eigen::MatrixXd P(patch.size(), 3);
-      for (size_t k = 0; k < patch.size(); ++k) {
-        Point2 d = (centroid[patch[k]] - m.x[n]) / h;
-        P.row(k) << 1.0, d.x(), d.y();
+      // The normal matrix P^T P of the rows p_k = (1, dx_k, dy_k), summed directly.
+      Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+      for (int e : patch) {
+        const Point2 d = (centroid[e] - m.x[n]) / h;
+        const Eigen::Vector3d p(1.0, d.x(), d.y());
+        normal.noalias() += p * p.transpose();
       }
-      Eigen::Matrix3d normal = P.transpose() * P;
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(normal, Eigen::EigenvaluesOnly);
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+      eig.computeDirect(normal, Eigen::EigenvaluesOnly);
       if (eig.eigenvalues()(0) < 1e-6 * eig.eigenvalues()(2)) return false;
-      // a = (P^T P)^-1 P^T s, so a0 = e0^T (P^T P)^-1 P^T s: the weights are row 0.
-      Eigen::RowVectorXd w = normal.ldlt().solve(Eigen::Vector3d::UnitX()).transpose() * P.transpose();
+      // a = (P^T P)^-1 P^T s, so a0 = c . p_k s_k summed, c = (P^T P)^-1 e0: the weights.
+      const Eigen::Vector3d c = normal.ldlt().solve(Eigen::Vector3d::UnitX());
       weights_[n].clear();
-      for (size_t k = 0; k < patch.size(); ++k) weights_[n].push_back({patch[k], w(k)});
+      weights_[n].reserve(patch.size());
+      for (int e : patch) {
+        const Point2 d = (centroid[e] - m.x[n]) / h;
+        weights_[n].push_back({e, c(0) + c(1) * d.x() + c(2) * d.y()});
+      }
       return true;
     };
     if (!on_boundary[n] && fit(around[n])) continue;

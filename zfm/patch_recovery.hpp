@@ -16,6 +16,8 @@
 ///
 /// The fit depends only on the current node positions, so `PatchRecovery` computes each
 /// node's weights once per configuration and applies them to any number of components.
+/// The weights are a few per node, so their storage is kept from one configuration to
+/// the next (update): allocated afresh, it was most of the recovery's cost.
 #include <vector>
 
 #include "triangle_mesh.hpp"
@@ -28,6 +30,10 @@ class PatchRecovery {
   /// The same with the mesh's topology given: node_elements(mesh), boundary_edges(mesh).
   PatchRecovery(const TriangleMesh& mesh, const std::vector<std::vector<int>>& around,
                 const std::vector<std::array<int, 2>>& edges);
+  /// Recomputes the weights for the mesh's current positions (and topology), reusing
+  /// the storage: ZFM does this every step.
+  void update(const TriangleMesh& mesh, const std::vector<std::vector<int>>& around,
+              const std::vector<std::array<int, 2>>& edges);
   /// Nodal values from element values (one per element).
   std::vector<double> recover(const std::vector<double>& element_values) const;
 

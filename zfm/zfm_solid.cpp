@@ -36,7 +36,7 @@ ZfmSolid::ZfmSolid(const Scene& scene)
     throw SceneError(scene.file, 0, "solid.coupling",
                      "the split form takes the stress; solid.transfer = \"spread\" carries nodal forces instead");
   for (const SolidBodySpec& spec : scene.solid_bodies) {
-    Body b{spec, {}, {}, {}, VolumeCorrector(0.02 * h_, VolumeMeasure::nodal), {}, 0, 0, CellField(grid_), CellStress(grid_), {}, {}, {}, 0, 0, 0, 0, 1.0, {}};
+    Body b{spec, {}, {}, {}, VolumeCorrector(0.02 * h_, VolumeMeasure::nodal), {}, 0, 0, CellField(grid_), CellStress(grid_), {}, {}, {}, 0, 0, 0, 0, 1.0, {}, {}};
     try {
       b.mesh = mesh_region(*spec.region, grid_, h_, settings_.min_angle);
     } catch (const std::runtime_error& e) {
@@ -192,10 +192,11 @@ void ZfmSolid::update_stress(Body& b) {
   }
   {
     Stopwatch sw(timings_.recovery);
-    PatchRecovery zz(m, b.around, b.edges);
+    if (b.zz) b.zz->update(m, b.around, b.edges);
+    else b.zz.emplace(m, b.around, b.edges);
     b.nodal_stress.assign(m.nodes(), {0, 0, 0, 0});
     for (int c = 0; c < 4; ++c) {
-      std::vector<double> nodal = zz.recover(element[c]);
+      std::vector<double> nodal = b.zz->recover(element[c]);
       for (size_t n = 0; n < m.nodes(); ++n) b.nodal_stress[n][c] = nodal[n];
     }
   }

@@ -113,10 +113,12 @@
 /// (2.0e-8 at mesh_size 0.5).
 #include <array>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "divergence_free_band.hpp"
 #include "level_set.hpp"
+#include "patch_recovery.hpp"
 #include "scene.hpp"
 #include "solid_coupling.hpp"
 #include "solid_model.hpp"
@@ -175,6 +177,7 @@ class ZfmSolid final : public SolidModel {
     /// (min_density_in_solid), for the elastic term of eq. (29) (elastic_dt)
     mutable double rho_seen = 1.0;
     DivergenceFreeBand fit;  ///< the nodes' divergence-free velocity outside, its factor kept
+    std::optional<PatchRecovery> zz;  ///< the ZZ weights, their storage kept between steps
   };
   void set_topology(Body& b) const;
   void refresh(Body& b);
