@@ -18,8 +18,9 @@
 ///   differ by O(eps / R^2); carried back they all see 1 / R, and the balanced-force
 ///   CSF force of a circle is then an exact discrete gradient up to the O(dx^2) error
 ///   of the differences;
-/// - extension of a field from {phi < 0} into a band {0 <= phi < band} along n, by the
-///   PDE dq/dtau + n . grad q = 0 solved upwind (Aslam 2004);
+/// - extension of a field from {phi < 0} into a band {0 <= phi < band} along n: the
+///   steady form n . grad q = 0 of Aslam's (2004) PDE, upwind, solved by fast sweeping
+///   (Gauss-Seidel in the four orders of i and j, Zhao 2005) until converged;
 /// - the enclosed volume of {phi < 0}: sum (1 - H_eps(phi)) V_cell (planar: an area;
 ///   axisymmetric: 2 pi times the per-radian volume, a volume of revolution).
 ///
@@ -61,7 +62,8 @@ class LevelSetTools {
   void curvature(const CellField& phi, CellField& kappa, bool at_interface = false) const;
   /// Extends q from {phi < 0} into {0 <= phi < band}: constant along the normal, or,
   /// with `linear`, with its normal derivative extended first (Aslam 2004), which
-  /// reproduces a linear field exactly.
+  /// reproduces a linear field exactly. At most `iterations` / 4 rounds of four sweeps
+  /// (two to four converge to 1e-10 of the band's largest value).
   /// The normal derivative of q has q's parity across an axis or wall, so `fill` serves both.
   void extend(const CellField& phi, CellField& q, double band, int iterations, bool linear = false,
               const GhostFill& fill = {}) const;

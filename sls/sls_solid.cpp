@@ -318,7 +318,7 @@ void SlsSolid::advance(const FluidState& state, double dt) {
   for (Body& b : bodies_) {
     max_velocity_inside_ = max_speed_inside(grid_, uc, vc, b.phi_s, max_velocity_inside_);
     const double band = b.spec.band_cells * grid_.min_spacing();
-    const int sweeps = 2 * b.spec.band_cells;  // dtau = dx / 2 per sweep
+    const int sweeps = 2 * b.spec.band_cells;  // a cap: the extension stops when converged
     // The extensions start from the solid's core, phi_s < -depth (sls_solid.hpp says why);
     // with extend_from = "interface", the velocity from phi_s < 0 and the map from
     // phi_s < tracked_outside.

@@ -13,7 +13,7 @@
 ///                  re-initialized near the interface (eq. 22)
 /// The map moves with the extended velocity (the SLS paper, advancing the interfaces): the
 /// fluid velocity inside the solid, extrapolated along the normal into a band of
-/// `band_cells` cells outside (PDE extension, level_set.hpp), and xi is extended after
+/// `band_cells` cells outside (level_set.hpp's extension), and xi is extended after
 /// each step the same way. Both extensions are linear (the normal derivative first,
 /// Aslam 2004), since the gradient of xi is the strain: a constant extension of xi put
 /// kinks into the WENO stencils that reach into the band, and the error flowed upwind
@@ -90,6 +90,16 @@
 ///
 /// Beyond the band the map is reset to the identity (xi = 0): it is never used there,
 /// and tracked it winds up without bound in a vortex.
+///
+/// Cost: the work follows the band, not the domain. The map is advected only where
+/// phi_s < band + 8 dx (CellRegion), which gives the whole grid's values wherever the
+/// map survives the reset; phi_s is re-initialized where |phi_s| < band + 4 dx, and a
+/// cell outside beyond that keeps its value, lowered to a neighbour's plus the spacing
+/// as the solid approaches (so beyond the margin phi_s is a bound, not a distance); the
+/// divergence-free fit keeps its factor while the band's cells stay the same; the stress
+/// is computed once a state. The elastic-wall cavity, a step at 101^2 / 201^2 / 401^2
+/// on one thread, fluid alone 1.9 / 12.0 / 60.5 ms: SLS 13.6 / 32.3 / 111 ms (the release
+/// before, the same day: 20.5 / 73.8 ms at 101^2 / 201^2; sls/README.md has the table).
 ///
 /// Stress (eq. 5, 6, 19): A^-1 = I - grad xi by central differences, A = (A^-1)^-1,
 ///   sigma = mu_s (A A^T - I);  axisymmetric, the hoop stretch A_tt = r / (r - xi_r)
