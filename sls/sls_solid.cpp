@@ -154,8 +154,14 @@ void SlsSolid::signed_distance(CellField& phi_s) const {
 
 void SlsSolid::fill_displacement_ghosts(CellField& xi, int component, const CellField& phi_s, bool linear) const {
   // A solid attached to a no-slip wall does not move there: where the cell beside the
-  // wall is inside, xi = 0 on the wall (odd ghosts; zero gradient at a moving wall, as
-  // for any cell field). Beside a cell outside, xi is the extension, and the wall holds
+  // wall is inside, or in the smeared band (phi_s < eps, where chi weighs its stress),
+  // xi = 0 on the wall (odd ghosts). At a moving wall the cells inside take zero-gradient
+  // ghosts, as any cell field. Counted as attached only where phi_s < 0 at a no-slip wall
+  // too, the cells of the band beside the side walls of the elastic-wall cavity took the
+  // extension's ghosts while the rows below them were attached, and the wall never came
+  // to rest: at 101^2 max |u| inside exceeded 1e-4 at 2716 of the steps after t = 20 and
+  // reached 0.275 at t = 50.1; with the band attached, at most 8.1e-6 after t = 40 and
+  // 6.4e-7 at t = 69.6, the paper's steady state. Beyond, xi is the extension, and the wall holds
   // the fluid, not the solid: the ghosts continue it, linearly for the map's advection and
   // its differences (`linear`), constant for the extension's upwind sweeps (a linear
   // ghost there is read downwind wherever the normal points away from the wall, and the
@@ -170,8 +176,9 @@ void SlsSolid::fill_displacement_ghosts(CellField& xi, int component, const Cell
   else bc_.fill_ghosts(xi);
   const int G = CellField::ghost;
   auto ghost = [&](Side side, double inner0, double inner1, double phi, int k) {
-    if (phi >= 0) return linear ? inner0 + k * (inner0 - inner1) : inner0;
-    return bc_.side(side).kind == BoundaryKind::no_slip ? -inner0 : inner0;
+    const bool no_slip = bc_.side(side).kind == BoundaryKind::no_slip;
+    if (phi >= (no_slip ? eps_ : 0.0)) return linear ? inner0 + k * (inner0 - inner1) : inner0;
+    return no_slip ? -inner0 : inner0;
   };
   auto wall = [&](Side side) {
     const BoundaryKind kind = bc_.side(side).kind;

@@ -187,15 +187,36 @@ TEST_CASE("SLS rigid rotation: no stress, no area drift at 128 cells", "[sls][lo
   CHECK(std::fabs(fine.final_drift) <= 1e-3);
 }
 
-TEST_CASE("SLS elastic wall in the cavity: the paper's steady state and volume change", "[sls][long]") {
-  Scene sc = test::scene("cavity_elastic_wall");
+namespace {
+
+/// The elastic-wall cavity to t = 69.6 with SLS: the largest max |u| inside the wall
+/// after t = 40 (the paper's steady state holds from there), and the volume change at
+/// the end.
+void check_wall_at_rest(const std::vector<std::string>& sets) {
+  Scene sc = test::scene("cavity_elastic_wall", sets);
   Simulation sim(sc, make_solid(sc));
-  while (sim.time() < sc.t_end - 1e-12) sim.step(sim.next_dt());
+  double late = 0;
+  while (sim.time() < sc.t_end - 1e-12) {
+    StepRecord r = sim.step(sim.next_dt());
+    if (sim.time() > 40) late = std::max(late, r.solid_at(SolidColumn::max_velocity_inside));
+  }
   SolidDiagnostics d = sim.solid().diagnostics(false);
-  std::printf("elastic wall, t = %.1f: max |u| inside %.3e (paper < 3e-5), volume change %.3e (paper < 8e-4)\n",
-              sim.time(), d.max_velocity_inside, d.volume_change);
+  std::printf("elastic wall %d^2, t = %.1f: max |u| inside %.3e, at most %.3e after t = 40 (paper < 3e-5), "
+              "volume change %.3e (paper < 8e-4)\n",
+              sc.grid.nx, sim.time(), d.max_velocity_inside, late, d.volume_change);
+  CHECK(late < 3e-5);
   CHECK(d.max_velocity_inside < 3e-5);
   CHECK(std::fabs(d.volume_change) < 8e-4);
+}
+
+}  // namespace
+
+TEST_CASE("SLS elastic wall in the cavity, 51^2: at rest after t = 40 as the paper has it", "[sls]") {
+  check_wall_at_rest({"grid.nx=51", "grid.ny=51"});
+}
+
+TEST_CASE("SLS elastic wall in the cavity: the paper's steady state and volume change", "[sls][long]") {
+  check_wall_at_rest({});
 }
 
 TEST_CASE("SLS volume from det A: a uniform dilation reads the same change from H(phi_s) and from det A", "[sls]") {
