@@ -14,9 +14,9 @@ GridLine parse_grid_line(const std::string& text) {
   try {
     size_t used = 0;
     line.value = std::stod(text.substr(2), &used);
-    if (used != text.size() - 2) throw std::invalid_argument("");
+    if (used != text.size() - 2 || !std::isfinite(line.value)) throw std::invalid_argument("");
   } catch (const std::exception&) {
-    throw std::invalid_argument("the line '" + text + "' has no number after '='");
+    throw std::invalid_argument("the line '" + text + "' has no finite number after '='");
   }
   return line;
 }

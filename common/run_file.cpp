@@ -23,6 +23,10 @@ RunFile::RunFile(const std::string& path) : file_(std::make_unique<Hdf5File>(pat
 
 int RunFile::snapshot_at(double t) const {
   if (t < 0) return static_cast<int>(times_.size()) - 1;
+  return snapshot_nearest(t);
+}
+
+int RunFile::snapshot_nearest(double t) const {
   int best = 0;
   for (size_t k = 1; k < times_.size(); ++k)
     if (std::fabs(times_[k] - t) < std::fabs(times_[static_cast<size_t>(best)] - t)) best = static_cast<int>(k);

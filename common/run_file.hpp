@@ -27,6 +27,8 @@ class RunFile {
   std::vector<double> snapshot_times() const { return times_; }
   /// Index of the snapshot closest to t; the last one if t is negative.
   int snapshot_at(double t) const;
+  /// The snapshot whose time is nearest t (any t, negative included).
+  int snapshot_nearest(double t) const;
   double snapshot_time(int k) const { return times_.at(static_cast<size_t>(k)); }
   /// Field "u", "v" or "p" of snapshot k. Throws std::invalid_argument for other names.
   StoredField field(int k, const std::string& name) const;

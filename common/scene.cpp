@@ -1,5 +1,7 @@
 #include "scene.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -7,6 +9,7 @@
 #include <set>
 #include <sstream>
 #include <toml++/toml.h>
+#include <unistd.h>
 
 namespace fsiv {
 
@@ -60,7 +63,10 @@ class Section {
   }
 
   double number(const toml::node& n, const std::string& k) const {
-    if (auto d = n.value_exact<double>()) return *d;
+    if (auto d = n.value_exact<double>()) {
+      if (!std::isfinite(*d)) fail(k, "must be a finite number, got " + std::to_string(*d));
+      return *d;
+    }
     if (auto i = n.value_exact<int64_t>()) return static_cast<double>(*i);
     fail(k, std::string("expected a number, got ") + type_name(n));
   }
@@ -281,18 +287,29 @@ SideCondition read_side(Section s) {
 
 /// The density of the fluid at the deepest grid point of `region` at t = 0: the last fluid
 /// whose region holds it, else the background.
-double fluid_density_inside(const Scene& sc, const Shape& region) {
-  const Grid& g = sc.grid;
+/// The cell centres a region holds (negative distance), row by row, and the deepest.
+struct CellsInside {
+  std::vector<size_t> cells;
   double deepest = std::numeric_limits<double>::infinity(), x = 0, y = 0;
+};
+
+CellsInside cells_inside(const Grid& g, const Shape& region) {
+  CellsInside in;
   for (int j = 0; j < g.ny; ++j)
     for (int i = 0; i < g.nx; ++i) {
-      double d = region.distance(g.x_cell(i), g.y_cell(j));
-      if (d < deepest) {
-        deepest = d;
-        x = g.x_cell(i);
-        y = g.y_cell(j);
+      const double d = region.distance(g.x_cell(i), g.y_cell(j));
+      if (d < 0) in.cells.push_back(static_cast<size_t>(j) * g.nx + i);
+      if (d < in.deepest) {
+        in.deepest = d;
+        in.x = g.x_cell(i);
+        in.y = g.y_cell(j);
       }
     }
+  return in;
+}
+
+/// The density of the fluid at a point at the scene's start.
+double fluid_density_at(const Scene& sc, double x, double y) {
   double rho = sc.fluids.front().density;
   for (size_t k = 1; k < sc.fluids.size(); ++k)
     if (sc.fluids[k].region && sc.fluids[k].region->distance(x, y) < 0) rho = sc.fluids[k].density;
@@ -317,6 +334,17 @@ Scene read(const toml::table& root, const std::string& file) {
   long nx = grid.integer("nx"), ny = grid.integer("ny");
   if (nx < 4) grid.fail("nx", "needs at least 4 cells (got " + std::to_string(nx) + ")");
   if (ny < 4) grid.fail("ny", "needs at least 4 cells (got " + std::to_string(ny) + ")");
+  // The fluid alone holds about 3.3 KB a cell (the elastic-wall cavity at 401^2: 531 MB
+  // resident; ZFM 2.4 times that): refuse a grid that cannot fit before allocating it.
+  {
+    const double cells = static_cast<double>(nx) * static_cast<double>(ny), need = 4096.0 * cells;
+    const double memory = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
+    if (cells > 1e9 || (memory > 0 && need > memory))
+      grid.fail(nx >= ny ? "nx" : "ny",
+                fmt::format("{} x {} cells would need about {:.3g} GB (some 4 KB a cell); this machine has {:.3g} GB: "
+                            "use fewer cells",
+                            nx, ny, need / 1e9, memory / 1e9));
+  }
   grid.finish();
   sc.grid = Grid(static_cast<int>(nx), static_cast<int>(ny), xr[0], xr[1], yr[0], yr[1],
                  coords == "planar" ? Coordinates::planar : Coordinates::axisymmetric);
@@ -421,6 +449,9 @@ Scene read(const toml::table& root, const std::string& file) {
     solid.fail("velocity_extension", "is gone: ZFM's boundary nodes read the velocity extended from phi_s < 0, as "
                                      "\"interface\" did; \"core\" let the stiff wall's vibration grow (zfm_solid.hpp)");
   sc.zfm.transfer = solid.choice("transfer", {"stress", "spread"}, "spread");
+  // Which body holds each cell centre: bodies may touch, but not overlap (the coupling
+  // takes each cell's stress from one body).
+  std::vector<int> owner(static_cast<size_t>(sc.grid.nx) * sc.grid.ny, -1);
   for (Section& b : solid.table_array("bodies", sc.solid_backend != "none")) {
     SolidBodySpec body;
     body.name = b.string("name", "solid" + std::to_string(sc.solid_bodies.size()));
@@ -449,7 +480,18 @@ Scene read(const toml::table& root, const std::string& file) {
       b.fail("divergence_free_outside", std::string("must be 0 (off) or in ") + (zfm ? "[1, 2] with zfm" : "[1, band_cells]") +
                                             " (cells outside the interface)");
     body.volume_correction = b.boolean("volume_correction", false);
-    body.density = fluid_density_inside(sc, *body.region);
+    const CellsInside in = cells_inside(sc.grid, *body.region);
+    if (in.cells.empty())
+      b.fail("region", "the body holds no cell centre: it lies outside the domain or is thinner than a cell");
+    for (size_t c : in.cells) {
+      int& o = owner[c];
+      if (o >= 0)
+        b.fail("region", fmt::format("overlaps body '{}' (at x = {:.6g}, y = {:.6g}): bodies may touch but not overlap",
+                                     sc.solid_bodies[static_cast<size_t>(o)].name, sc.grid.x_cell(static_cast<int>(c % sc.grid.nx)),
+                                     sc.grid.y_cell(static_cast<int>(c / sc.grid.nx))));
+      o = static_cast<int>(sc.solid_bodies.size());
+    }
+    body.density = fluid_density_at(sc, in.x, in.y);
     b.finish();
     sc.solid_bodies.push_back(std::move(body));
   }

@@ -85,6 +85,7 @@ class Polygon final : public Shape {
  public:
   explicit Polygon(std::vector<std::array<double, 2>> v) : v_(std::move(v)) {
     if (v_.size() < 3) throw std::invalid_argument("a polygon needs at least 3 vertices");
+    check_simple();
   }
   double distance(double x, double y) const override {
     double d2 = 1e300;
@@ -102,6 +103,37 @@ class Polygon final : public Shape {
   std::string describe() const override { return "polygon(" + std::to_string(v_.size()) + " vertices)"; }
 
  private:
+  /// The crossing rule and the distance need a simple polygon: no repeated vertex in a
+  /// row, no two edges that cross or touch other than neighbours at their shared vertex.
+  void check_simple() const {
+    const size_t n = v_.size();
+    auto edge = [&](size_t k) { return std::pair{v_[k], v_[(k + 1) % n]}; };
+    auto cross = [](const std::array<double, 2>& o, const std::array<double, 2>& a, const std::array<double, 2>& b) {
+      return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+    };
+    auto on_segment = [](const std::array<double, 2>& p, const std::array<double, 2>& a, const std::array<double, 2>& b) {
+      return std::min(a[0], b[0]) <= p[0] && p[0] <= std::max(a[0], b[0]) && std::min(a[1], b[1]) <= p[1] &&
+             p[1] <= std::max(a[1], b[1]);
+    };
+    for (size_t k = 0; k < n; ++k) {
+      const auto [a, b] = edge(k);
+      if (a == b) throw std::invalid_argument("vertices " + std::to_string(k) + " and " + std::to_string((k + 1) % n) + " coincide");
+    }
+    for (size_t k = 0; k < n; ++k)
+      for (size_t m = k + 1; m < n; ++m) {
+        if (m == k + 1 || (k == 0 && m == n - 1)) continue;  // neighbours share a vertex
+        const auto [a, b] = edge(k);
+        const auto [c, d] = edge(m);
+        const double d1 = cross(c, d, a), d2 = cross(c, d, b), d3 = cross(a, b, c), d4 = cross(a, b, d);
+        const bool proper = ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0)) && d1 != 0 && d2 != 0 && d3 != 0 && d4 != 0;
+        const bool touching = (d1 == 0 && on_segment(a, c, d)) || (d2 == 0 && on_segment(b, c, d)) ||
+                              (d3 == 0 && on_segment(c, a, b)) || (d4 == 0 && on_segment(d, a, b));
+        if (proper || touching)
+          throw std::invalid_argument("edges " + std::to_string(k) + " and " + std::to_string(m) +
+                                      " of the polygon cross: it must be simple (no self-intersection)");
+      }
+  }
+
   std::vector<std::array<double, 2>> v_;
 };
 

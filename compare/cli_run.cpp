@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -48,6 +49,18 @@ int run(const RunArgs& a) {
   set_kernel_threads(a.threads);
   std::vector<std::string> sets = a.sets;
   if (!a.solid.empty()) sets.push_back("solid.backend=" + a.solid);
+  const std::string out_path = a.no_output ? "" : (a.out.empty() ? default_output(a.scene) : a.out);
+  if (!out_path.empty()) {
+    std::error_code ec;
+    namespace fs = std::filesystem;
+    const fs::path out = fs::weakly_canonical(out_path, ec), scene_path = fs::weakly_canonical(a.scene, ec);
+    const fs::path sidecar = fs::path(out).replace_extension(".xmf");
+    if (out == scene_path || sidecar == scene_path) {
+      std::cerr << "error: --out " << out_path << " would overwrite the scene file " << a.scene
+                << " (the run writes RUN.h5 and RUN.xmf): name another file\n";
+      return exit_bad_input;
+    }
+  }
   std::unique_ptr<Simulation> sim;
   try {
     Scene scene = load_scene(a.scene, sets);
@@ -60,7 +73,7 @@ int run(const RunArgs& a) {
     return exit_bad_input;
   }
   RunOptions opt;
-  opt.out_path = a.no_output ? "" : (a.out.empty() ? default_output(a.scene) : a.out);
+  opt.out_path = out_path;
   opt.progress = !a.quiet && !a.json && isatty(STDERR_FILENO);
   RunSummary s;
   try {

@@ -1,7 +1,9 @@
 // fsiv sample: field values along a grid line from a run file.
 #include <fmt/format.h>
 
+#include <cmath>
 #include <iostream>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "cli.hpp"
@@ -14,7 +16,7 @@ namespace {
 
 struct SampleArgs {
   std::string file, field = "u", line;
-  double time = -1.0;
+  std::optional<double> time;  ///< none: the last snapshot
   bool json = false, csv = false;
 };
 
@@ -22,7 +24,9 @@ int sample(const SampleArgs& a) {
   try {
     RunFile run(a.file);
     GridLine line = parse_grid_line(a.line);
-    int k = run.snapshot_at(a.time);
+    if (a.time && !std::isfinite(*a.time)) throw std::invalid_argument("--time must be a finite number");
+    // The snapshot nearest the time asked for (a time before the first is nearest the first).
+    int k = a.time ? run.snapshot_nearest(*a.time) : run.snapshot_at(-1);
     StoredField f = run.field(k, a.field);
     auto points = sample_line(run.grid(), f.location, f.ni, f.nj, f.values, line);
     if (a.json) {
@@ -49,7 +53,7 @@ CommandRunner add_sample_command(CLI::App& app) {
   c->add_option("run", a->file, "Run file written by fsiv run")->required()->check(CLI::ExistingFile);
   c->add_option("--field", a->field, "u, v or p")->check(CLI::IsMember({"u", "v", "p"}));
   c->add_option("--line", a->line, "x=VALUE or y=VALUE (r=, z= when axisymmetric)")->required();
-  c->add_option("--time", a->time, "Snapshot closest to this time (default: the last)");
+  c->add_option("--time", a->time, "The snapshot nearest this time (default: the last); the output names its time");
   auto* j = c->add_flag("--json", a->json, "JSON: {\"field\", \"time\", \"points\": [[x, y, value], ...]}");
   auto* s = c->add_flag("--csv", a->csv, "CSV without the comment line");
   j->excludes(s);
