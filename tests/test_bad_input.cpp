@@ -39,14 +39,10 @@ std::string run_row(const Row& row, const std::string& dir, int& code) {
     for (size_t at; (at = a.find("DIR")) != std::string::npos;) a.replace(at, 3, dir);
     args.push_back(a);
   }
-  std::stringstream err, out;
-  auto* old_err = std::cerr.rdbuf(err.rdbuf());
-  auto* old_out = std::cout.rdbuf(out.rdbuf());
-  code = cli_main(args);
-  std::cerr.rdbuf(old_err);
-  std::cout.rdbuf(old_out);
+  std::string err;
+  const std::string out = test::capture(args, code, err);
   set_kernel_threads(1);  // fsiv run sets the process's count
-  return err.str() + out.str();
+  return err + out;
 }
 
 

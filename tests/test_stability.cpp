@@ -57,17 +57,6 @@ WallRun stiff_wall(const std::string& backend, double mu_s, int cells = 33, doub
   return w;
 }
 
-std::string capture(const std::vector<std::string>& args, int& code, std::string& err) {
-  std::stringstream out, errs;
-  auto* old_out = std::cout.rdbuf(out.rdbuf());
-  auto* old_err = std::cerr.rdbuf(errs.rdbuf());
-  code = cli_main(args);
-  std::cout.rdbuf(old_out);
-  std::cerr.rdbuf(old_err);
-  err = errs.str();
-  return out.str();
-}
-
 }  // namespace
 
 TEST_CASE("Stiff walls: stable at the eq. (29) step and the displacement scales like 1 / mu_s", "[stability]") {
@@ -102,7 +91,7 @@ TEST_CASE("A time step beyond the eq. (29) bound stops with exit 3 and says so, 
     std::string out = dir + "/run.h5", err;
     int code = 0;
     // mu_s = 20 at 33^2: the elastic bound is (dx / 3) sqrt(rho / mu_s) = 4.5e-3; 0.03 is 6.6 times it.
-    capture({"run", test::scene_path("cavity_elastic_wall"), "--set", "grid.nx=33", "--set", "grid.ny=33", "--set",
+    test::capture({"run", test::scene_path("cavity_elastic_wall"), "--set", "grid.nx=33", "--set", "grid.ny=33", "--set",
              "solid.bodies.0.shear_modulus=20", "--set", "time.dt=0.03", "--set", "time.end=10", "--set",
              "solid.backend=" + backend, "--out", out, "--json"},
             code, err);

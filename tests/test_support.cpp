@@ -4,8 +4,10 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <iostream>
 #include <sstream>
 
+#include "cli.hpp"
 #include "couette_exact.hpp"
 #include "solid_factory.hpp"
 
@@ -110,6 +112,17 @@ shear_modulus = 1.0
 [time]
 end = 1.0
 )";
+}
+
+std::string capture(const std::vector<std::string>& args, int& code, std::string& err) {
+  std::stringstream out, errs;
+  auto* old_out = std::cout.rdbuf(out.rdbuf());
+  auto* old_err = std::cerr.rdbuf(errs.rdbuf());
+  code = cli_main(args);
+  std::cout.rdbuf(old_out);
+  std::cerr.rdbuf(old_err);
+  err = errs.str();
+  return out.str();
 }
 
 std::string scratch_dir(const std::string& name) {

@@ -54,5 +54,7 @@ std::string body_in_box_scene(const std::string& backend, bool axisymmetric);
 
 /// A fresh empty folder under the test binary's folder.
 std::string scratch_dir(const std::string& name);
+/// Runs `fsiv ARGS` in this process: returns its stdout, sets its exit code and stderr.
+std::string capture(const std::vector<std::string>& args, int& code, std::string& err);
 
 }  // namespace fsiv::test
