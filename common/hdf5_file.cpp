@@ -100,6 +100,26 @@ std::vector<double> Hdf5Group::read(const std::string& name, std::vector<hsize_t
   return out;
 }
 
+void Hdf5Group::write_text(const std::string& name, const std::string& text) {
+  Handle type{H5Tcopy(H5T_C_S1), H5Tclose};
+  H5Tset_size(type.id, text.empty() ? 1 : text.size());
+  Handle space{H5Screate(H5S_SCALAR), H5Sclose};
+  Handle set{H5Dcreate2(id_, name.c_str(), type.id, space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose};
+  if (set.id < 0 || H5Dwrite(set.id, type.id, H5S_ALL, H5S_ALL, H5P_DEFAULT, text.empty() ? "" : text.data()) < 0)
+    fail("cannot write text dataset " + name, path_);
+}
+
+std::string Hdf5Group::read_text(const std::string& name) const {
+  if (!has(name)) fail("no such dataset", path_ + "/" + name);
+  Handle set{H5Dopen2(id_, name.c_str(), H5P_DEFAULT), H5Dclose};
+  Handle type{H5Dget_type(set.id), H5Tclose};
+  if (set.id < 0 || H5Tget_class(type.id) != H5T_STRING) fail("not a text dataset", path_ + "/" + name);
+  std::string out(H5Tget_size(type.id), '\0');
+  if (H5Dread(set.id, type.id, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0) fail("cannot read dataset", path_ + "/" + name);
+  while (!out.empty() && out.back() == '\0') out.pop_back();
+  return out;
+}
+
 void Hdf5Group::set_attribute(const std::string& name, const std::string& value) {
   Handle type{H5Tcopy(H5T_C_S1), H5Tclose};
   H5Tset_size(type.id, value.empty() ? 1 : value.size());

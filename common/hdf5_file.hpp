@@ -30,6 +30,10 @@ class Hdf5Group {
   void write(const std::string& name, const std::vector<double>& data, std::vector<hsize_t> dims = {});
   void write(const std::string& name, const std::vector<int>& data, std::vector<hsize_t> dims = {});
   std::vector<double> read(const std::string& name, std::vector<hsize_t>* dims = nullptr) const;
+  /// A text as a scalar string dataset: unlike an attribute (64 KB at most in an object
+  /// header), a dataset holds a text of any length.
+  void write_text(const std::string& name, const std::string& text);
+  std::string read_text(const std::string& name) const;
 
   void set_attribute(const std::string& name, const std::string& value);
   void set_attribute(const std::string& name, double value);

@@ -24,6 +24,11 @@ class RunFile {
 
   const Grid& grid() const { return grid_; }
   std::string attribute(const std::string& name) const { return file_->root().string_attribute(name); }
+  /// The resolved scene the run read (the /scene dataset; an attribute in older files).
+  std::string scene() const {
+    const Hdf5Group& root = file_->root();
+    return root.has("scene") ? root.read_text("scene") : root.string_attribute("scene");
+  }
   std::vector<double> snapshot_times() const { return times_; }
   /// Index of the snapshot closest to t; the last one if t is negative.
   int snapshot_at(double t) const;

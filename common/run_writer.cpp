@@ -9,6 +9,9 @@
 
 namespace fsiv {
 
+const char* fsiv_version() { return FSIV_VERSION; }
+
+
 namespace {
 
 const std::vector<std::string>& series_names() {
@@ -36,9 +39,9 @@ RunWriter::RunWriter(const std::string& path, const Simulation& sim)
   series_.resize(names_.size());
   file_ = std::make_unique<Hdf5File>(partial_, Hdf5File::Mode::create);
   Hdf5Group& root = file_->root();
-  root.set_attribute("scene", sim.scene().resolved);
+  root.write_text("scene", sim.scene().resolved);  // a dataset: a scene may exceed an attribute's 64 KB
   root.set_attribute("scene_file", sim.scene().file);
-  root.set_attribute("version", std::string(FSIV_VERSION));
+  root.set_attribute("version", std::string(fsiv_version()));
   root.set_attribute("coordinates", to_string(grid_.coordinates));
   root.set_attribute("solid_backend", sim.solid().name());
   root.set_attribute("status", std::string("running"));

@@ -2,8 +2,9 @@
 /// \file run_writer.hpp
 /// One HDF5 file per run, plus an XDMF sidecar that ParaView opens (File > Open RUN.xmf).
 ///
-///   /            attributes: scene (resolved TOML), scene_file, version, coordinates,
-///                solid_backend, status, stop_reason, steps, t_final, wall_s
+///   /            attributes: scene_file, version, coordinates, solid_backend, status,
+///                stop_reason, steps, t_final, wall_s
+///   /scene       the resolved TOML, a string dataset (an attribute holds 64 KB at most)
 ///   /grid        x_nodes (nx+1), y_nodes (ny+1); attributes nx, ny, x0, x1, y0, y1
 ///   /series      t, dt, dt_stable (eq. 29, +inf if no term applies), max_velocity, kinetic_energy, steady_residual,
 ///                viscous_iterations, projection_iterations, phase_<name>_s,
@@ -28,6 +29,11 @@
 #include <vector>
 
 #include "simulation.hpp"
+
+namespace fsiv {
+/// This build's version (git describe at configure time), as the run files record it.
+const char* fsiv_version();
+}  // namespace fsiv
 
 namespace fsiv {
 

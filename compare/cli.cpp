@@ -4,12 +4,14 @@
 #include <map>
 
 #include "cli_commands.hpp"
+#include "run_writer.hpp"
 
 namespace fsiv {
 
 int cli_main(int argc, const char* const* argv) {
   CLI::App app{"fsiv: fluid-structure interaction verification (SLS and ZFM solid back-ends on one fluid solver)"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("fsiv ") + fsiv_version());
   std::map<CLI::App*, CommandRunner> runners;
   auto add = [&](CommandRunner (*adder)(CLI::App&)) {
     size_t before = app.get_subcommands({}).size();
@@ -29,6 +31,8 @@ int cli_main(int argc, const char* const* argv) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);

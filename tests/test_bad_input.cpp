@@ -3,6 +3,7 @@
 // Rows reach a shipped scene at its own size (or 16 x 16 with five steps) through --set,
 // scene files written here, and run files of a short run.
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -12,6 +13,7 @@
 
 #include "cli.hpp"
 #include "parallel.hpp"
+#include "run_file.hpp"
 #include "test_support.hpp"
 
 using namespace fsiv;
@@ -45,6 +47,14 @@ std::string run_row(const Row& row, const std::string& dir, int& code) {
   return err + out;
 }
 
+
+/// "[x, y]" with enough digits that a polygon's vertices stay distinct.
+std::string fmt_pair(double x, double y) {
+  std::ostringstream os;
+  os.precision(12);
+  os << "[" << x << ", " << y << "]";
+  return os.str();
+}
 
 }  // namespace
 
@@ -140,4 +150,33 @@ TEST_CASE("Bad input: every row exits with its code, names what is wrong and lea
       CHECK(std::set<std::string>(left.begin(), left.end()) == before);
     }
   }
+}
+
+TEST_CASE("A scene over 64 KB runs, and its run file keeps the whole scene", "[cli]") {
+  // The soft disk's body as a polygon of 3000 vertices: some 110 KB of TOML, more than an
+  // HDF5 attribute holds (the scene was one, and the run stopped: "cannot write attribute").
+  std::ifstream in(test::scene_path("disk_soft_shear"));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string vertices;
+  for (int k = 0; k < 3000; ++k) {
+    const double a = 2 * M_PI * k / 3000;
+    vertices += (k ? ", " : "") + fmt_pair(1.0 + 0.2 * std::cos(a), 0.5 + 0.2 * std::sin(a));
+  }
+  const std::string text = std::regex_replace(ss.str(), std::regex(R"(region = \{[^\n]*\})"),
+                                              "region = { type = \"polygon\", vertices = [" + vertices + "] }",
+                                              std::regex_constants::format_first_only);
+  REQUIRE(text.size() > 65536);
+  const std::string dir = test::scratch_dir("big_scene");
+  std::ofstream(dir + "/big.toml") << text;
+  int code = -1;
+  std::string err;
+  test::capture({"run", dir + "/big.toml", "--out", dir + "/big.h5", "--set", "grid.nx=32", "--set", "grid.ny=16",
+                 "--set", "time.max_steps=2", "--quiet"},
+                code, err);
+  set_kernel_threads(1);
+  INFO(err);
+  REQUIRE(code == exit_ok);
+  CHECK(RunFile(dir + "/big.h5").scene().size() > 65536);
+  CHECK(!fs::exists(dir + "/big.h5.partial"));
 }

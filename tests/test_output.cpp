@@ -48,7 +48,7 @@ TEST_CASE("A run file round-trips through fsiv sample", "[output]") {
   CHECK(run.grid().nx == 16);
   CHECK(run.grid().ny == 24);
   CHECK(run.attribute("status") == "completed");
-  CHECK(run.attribute("scene").find("nx = 16") != std::string::npos);
+  CHECK(run.scene().find("nx = 16") != std::string::npos);
   CHECK(run.snapshot_times().size() == 3);  // t = 0, 0.25, 0.5
   CHECK(run.snapshot_time(run.snapshot_at(-1)) == Approx(0.5));
   CHECK(run.series("t").size() == static_cast<size_t>(s.steps));

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "cli.hpp"
+#include "run_writer.hpp"
 #include "test_support.hpp"
 
 using namespace fsiv;
@@ -181,4 +182,12 @@ TEST_CASE("Every shipped scene opens with its description, reference, expectatio
 TEST_CASE("fsiv run takes --set before or after the scene, one KEY=VALUE each", "[scene][cli]") {
   CHECK(cli_main({"run", "--set", "grid.nx=8", "--set", "grid.ny=8", test::scene_path("cavity_stokes"), "--set",
                   "time.end=0.01", "--no-output", "--quiet"}) == exit_ok);
+}
+
+TEST_CASE("fsiv --version prints the version the run files record, and exits 0", "[cli]") {
+  int code = -1;
+  std::string err;
+  const std::string out = test::capture({"--version"}, code, err);
+  CHECK(code == exit_ok);
+  CHECK(out == std::string("fsiv ") + fsiv_version() + "\n");
 }
