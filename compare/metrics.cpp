@@ -117,7 +117,7 @@ Norms difference_norms(const std::vector<double>& a, const std::vector<double>& 
     double d = std::fabs(a[k] - b[k]);
     n.l1 += w[k] * d;
     n.l2 += w[k] * d * d;
-    n.linf = std::max(n.linf, d);
+    if (std::isnan(d) || d > n.linf) n.linf = d;  // a NaN difference stays NaN (std::max would drop it)
   }
   n.l2 = std::sqrt(n.l2);
   return n;

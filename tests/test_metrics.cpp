@@ -47,6 +47,14 @@ TEST_CASE("Difference norms are weighted and skip zero weights", "[metrics]") {
   CHECK(n.l1 == Approx(1.5));
   CHECK(n.l2 == Approx(std::sqrt(2.5)));
   CHECK(n.linf == Approx(2.0));
+  // A field holding NaN reads NaN in every norm, wherever the NaN lies (L-inf read 0).
+  const double nan = std::nan("");
+  for (const std::vector<double>& a : {std::vector<double>{nan, 1, 1}, std::vector<double>{1, 1, nan}}) {
+    Norms m = difference_norms(a, {0, 0, 0}, {1, 1, 1});
+    CHECK(std::isnan(m.l1));
+    CHECK(std::isnan(m.l2));
+    CHECK(std::isnan(m.linf));
+  }
 }
 
 TEST_CASE("Orders: e = C h^p returns p, and Richardson recovers a known sequence's order", "[metrics]") {
