@@ -18,6 +18,9 @@ SceneError::SceneError(const std::string& file, long line, const std::string& ke
                          (key.empty() ? "" : key + ": ") + what),
       key_(key), line_(line) {}
 
+SceneError::SceneError(const std::string& file, const std::string& what)
+    : std::runtime_error(file + ": " + what), line_(0) {}
+
 const std::vector<std::string>& solid_backend_names() {
   static const std::vector<std::string> names{"none", "sls", "zfm"};
   return names;
@@ -549,7 +552,7 @@ Scene parse_scene(const std::string& text, const std::string& name, const std::v
 
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
   std::ifstream in(path);
-  if (!in) throw SceneError(path, 0, "", "cannot read the scene file");
+  if (!in) throw SceneError(path, "cannot read the scene file");
   std::stringstream ss;
   ss << in.rdbuf();
   Scene sc = parse_scene(ss.str(), path, overrides);

@@ -18,7 +18,10 @@ namespace fsiv {
 
 class SceneError : public std::runtime_error {
  public:
+  /// "FILE:LINE: KEY: WHAT"; line 0 is a --set override ("FILE (--set): KEY: WHAT").
   SceneError(const std::string& file, long line, const std::string& key, const std::string& what);
+  /// "FILE: WHAT": the file as a whole (unreadable, or empty of what it must hold).
+  SceneError(const std::string& file, const std::string& what);
   const std::string& key() const { return key_; }
   long line() const { return line_; }
 

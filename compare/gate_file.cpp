@@ -55,7 +55,8 @@ std::vector<Gate> read_gate_file(const std::string& path) {
   for (const auto& [k, v] : root)
     if (k.str() != "gate") throw SceneError(path, static_cast<long>(v.source().begin.line), std::string(k.str()), "unknown key; a gate file holds [[gate]] tables");
   const toml::array* gates = root["gate"].as_array();
-  if (!gates || gates->empty()) throw SceneError(path, 0, "gate", "the file holds no [[gate]] table");
+  if (!gates || gates->empty())
+    throw SceneError(path, "the file holds no [[gate]] table (each gate is a [[gate]] table: data/gates/ci.toml has examples)");
   std::vector<Gate> out;
   std::set<std::string> names;
   for (const toml::node& node : *gates) {

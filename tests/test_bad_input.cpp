@@ -133,13 +133,19 @@ TEST_CASE("Bad input: every row exits with its code, names what is wrong and lea
       {"sample --time -0.001: the first snapshot", {"sample", good, "--line", "x=0.5", "--time", "-0.001"}, exit_ok,
        R"(# u at t = 0 along x=0\.5)"},
       {"sample --field w", {"sample", good, "--line", "x=0.5", "--field", "w"}, exit_bad_input, R"(--field)"},
+      // Gate files.
+      {"a gate file with no gate", {"gate", "DIR/empty.toml", "--out", "DIR/gates"}, exit_bad_input,
+       R"(empty\.toml: the file holds no \[\[gate\]\] table)"},
+      {"a gate file that does not parse", {"gate", "DIR/bowtie.toml", "--out", "DIR/gates"}, exit_bad_input,
+       R"(bowtie\.toml:\d+: .*unknown key; a gate file holds \[\[gate\]\] tables)"},
   };
-  REQUIRE(rows.size() >= 30);
+  REQUIRE(rows.size() >= 33);
   for (const Row& row : rows) {
     INFO(row.what);
     const std::string dir = test::scratch_dir(std::string("bad_input_rows"));
     std::ofstream(dir + "/bowtie.toml") << bowtie;
-    const std::set<std::string> before{"bowtie.toml"};
+    std::ofstream(dir + "/empty.toml") << "# no gate here\n";
+    const std::set<std::string> before{"bowtie.toml", "empty.toml"};
     int code = -1;
     const std::string message = run_row(row, dir, code);
     INFO(message);
