@@ -45,8 +45,22 @@ void print_timings(const RunSummary& s, const Simulation& sim) {
                            sim.grid().cell_count(), s.steps, sim.factorizations());
 }
 
+/// The kernels' thread count for one command, restored after it (fsiv runs in-process
+/// from the tests too).
+class KernelThreadsFor {
+ public:
+  explicit KernelThreadsFor(int n) : threads_(kernel_threads()), min_cells_(min_parallel_cells()) { set_kernel_threads(n); }
+  ~KernelThreadsFor() { set_kernel_threads(threads_, min_cells_); }
+  KernelThreadsFor(const KernelThreadsFor&) = delete;
+  KernelThreadsFor& operator=(const KernelThreadsFor&) = delete;
+
+ private:
+  int threads_;
+  std::ptrdiff_t min_cells_;
+};
+
 int run(const RunArgs& a) {
-  set_kernel_threads(a.threads);
+  const KernelThreadsFor threads(a.threads);
   std::vector<std::string> sets = a.sets;
   if (!a.solid.empty()) sets.push_back("solid.backend=" + a.solid);
   const std::string out_path = a.no_output ? "" : (a.out.empty() ? default_output(a.scene) : a.out);

@@ -12,7 +12,6 @@
 #include <sstream>
 
 #include "cli.hpp"
-#include "parallel.hpp"
 #include "run_file.hpp"
 #include "test_support.hpp"
 
@@ -43,10 +42,19 @@ std::string run_row(const Row& row, const std::string& dir, int& code) {
   }
   std::string err;
   const std::string out = test::capture(args, code, err);
-  set_kernel_threads(1);  // fsiv run sets the process's count
   return err + out;
 }
 
+
+/// The shipped soft disk in shear (disk_soft_shear.toml) with its body's region table
+/// given instead of the disk.
+std::string soft_disk_with_region(const std::string& region) {
+  std::ifstream in(test::scene_path("disk_soft_shear"));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return std::regex_replace(ss.str(), std::regex(R"(region = \{[^\n]*\})"), "region = { " + region + " }",
+                            std::regex_constants::format_first_only);
+}
 
 /// "[x, y]" with enough digits that a polygon's vertices stay distinct.
 std::string fmt_pair(double x, double y) {
@@ -71,18 +79,10 @@ TEST_CASE("Bad input: every row exits with its code, names what is wrong and lea
   const std::string good_dir = test::scratch_dir("bad_input_good");
   REQUIRE(cli_main({"run", vortex, "--out", good_dir + "/good.h5", "--set", "grid.nx=16", "--set", "grid.ny=16",
                     "--set", "time.max_steps=4", "--set", "output.interval=0", "--quiet"}) == exit_ok);
-  set_kernel_threads(1);
   const std::string good = good_dir + "/good.h5";
   // A bow-tie polygon and a scene whose body is one.
-  std::string bowtie;
-  {
-    std::ifstream in(test::scene_path("disk_soft_shear"));
-    std::stringstream ss;
-    ss << in.rdbuf();
-    bowtie = std::regex_replace(ss.str(), std::regex(R"(region = \{[^\n]*\})"),
-                                R"(region = { type = "polygon", vertices = [[0.3, 0.3], [0.7, 0.7], [0.7, 0.3], [0.3, 0.7]] })",
-                                std::regex_constants::format_first_only);
-  }
+  const std::string bowtie =
+      soft_disk_with_region(R"(type = "polygon", vertices = [[0.3, 0.3], [0.7, 0.7], [0.7, 0.3], [0.3, 0.7]])");
   std::vector<Row> rows{
       // Sizes that cannot fit: refused before anything is allocated.
       {"a grid of 2e8 rows", {"run", cavity, "--out", "DIR/run.h5", "--set", "grid.ny=200000000"}, exit_bad_input,
@@ -161,17 +161,12 @@ TEST_CASE("Bad input: every row exits with its code, names what is wrong and lea
 TEST_CASE("A scene over 64 KB runs, and its run file keeps the whole scene", "[cli]") {
   // The soft disk's body as a polygon of 3000 vertices: some 110 KB of TOML, more than an
   // HDF5 attribute holds (the scene was one, and the run stopped: "cannot write attribute").
-  std::ifstream in(test::scene_path("disk_soft_shear"));
-  std::stringstream ss;
-  ss << in.rdbuf();
   std::string vertices;
   for (int k = 0; k < 3000; ++k) {
     const double a = 2 * M_PI * k / 3000;
     vertices += (k ? ", " : "") + fmt_pair(1.0 + 0.2 * std::cos(a), 0.5 + 0.2 * std::sin(a));
   }
-  const std::string text = std::regex_replace(ss.str(), std::regex(R"(region = \{[^\n]*\})"),
-                                              "region = { type = \"polygon\", vertices = [" + vertices + "] }",
-                                              std::regex_constants::format_first_only);
+  const std::string text = soft_disk_with_region("type = \"polygon\", vertices = [" + vertices + "]");
   REQUIRE(text.size() > 65536);
   const std::string dir = test::scratch_dir("big_scene");
   std::ofstream(dir + "/big.toml") << text;
@@ -180,7 +175,6 @@ TEST_CASE("A scene over 64 KB runs, and its run file keeps the whole scene", "[c
   test::capture({"run", dir + "/big.toml", "--out", dir + "/big.h5", "--set", "grid.nx=32", "--set", "grid.ny=16",
                  "--set", "time.max_steps=2", "--quiet"},
                 code, err);
-  set_kernel_threads(1);
   INFO(err);
   REQUIRE(code == exit_ok);
   CHECK(RunFile(dir + "/big.h5").scene().size() > 65536);
