@@ -1,8 +1,11 @@
 #include "patch_recovery.hpp"
 
+#include "parallel.hpp"
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 
 namespace fsiv {
 
@@ -16,16 +19,19 @@ PatchRecovery::PatchRecovery(const TriangleMesh& m, const std::vector<std::vecto
 void PatchRecovery::update(const TriangleMesh& m, const std::vector<std::vector<int>>& around,
                            const std::vector<std::array<int, 2>>& edges) {
   weights_.resize(m.nodes());
+  elements_ = m.elements();
   std::vector<bool> on_boundary(m.nodes(), false);
   for (const auto& e : edges) on_boundary[e[0]] = on_boundary[e[1]] = true;
   std::vector<Point2> centroid(m.elements());
   for (size_t e = 0; e < m.elements(); ++e)
     centroid[e] = (m.x[m.tri[e][0]] + m.x[m.tri[e][1]] + m.x[m.tri[e][2]]) / 3.0;
 
-  for (size_t n = 0; n < m.nodes(); ++n) {
+  // Each node's weights are its own: the nodes are split over the kernels' threads.
+  parallel_for(static_cast<std::ptrdiff_t>(m.nodes()), static_cast<std::ptrdiff_t>(m.nodes()), [&](std::ptrdiff_t k) {
+    const size_t n = static_cast<size_t>(k);
     if (around[n].empty()) {
       weights_[n].clear();
-      continue;
+      return;
     }
     // Fit over a patch; widen to the two-ring if the node is on the boundary or the
     // normal matrix is poorly conditioned.
@@ -40,9 +46,15 @@ void PatchRecovery::update(const TriangleMesh& m, const std::vector<std::vector<
         const Eigen::Vector3d p(1.0, d.x(), d.y());
         normal.noalias() += p * p.transpose();
       }
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-      eig.computeDirect(normal, Eigen::EigenvaluesOnly);
-      if (eig.eigenvalues()(0) < 1e-6 * eig.eigenvalues()(2)) return false;
+      // Poorly conditioned: lambda_min < 1e-6 lambda_max. The matrix is positive
+      // semi-definite, so lambda_min / lambda_max >= det / trace^3, and the eigenvalues
+      // are needed only when that bound does not settle it (a flat patch).
+      const double trace = normal.trace();
+      if (normal.determinant() < 1e-6 * trace * trace * trace) {
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+        eig.computeDirect(normal, Eigen::EigenvaluesOnly);
+        if (eig.eigenvalues()(0) < 1e-6 * eig.eigenvalues()(2)) return false;
+      }
       // a = (P^T P)^-1 P^T s, so a0 = c . p_k s_k summed, c = (P^T P)^-1 e0: the weights.
       const Eigen::Vector3d c = normal.ldlt().solve(Eigen::Vector3d::UnitX());
       weights_[n].clear();
@@ -53,7 +65,7 @@ void PatchRecovery::update(const TriangleMesh& m, const std::vector<std::vector<
       }
       return true;
     };
-    if (!on_boundary[n] && fit(around[n])) continue;
+    if (!on_boundary[n] && fit(around[n])) return;
     std::vector<int> ring2;
     for (int e : around[n])
       for (int v : m.tri[e]) ring2.insert(ring2.end(), around[v].begin(), around[v].end());
@@ -63,13 +75,17 @@ void PatchRecovery::update(const TriangleMesh& m, const std::vector<std::vector<
       weights_[n].clear();
       for (int e : around[n]) weights_[n].push_back({e, 1.0 / around[n].size()});
     }
-  }
+  });
 }
 
 std::vector<double> PatchRecovery::recover(const std::vector<double>& values) const {
+  if (values.size() != elements_)
+    throw std::invalid_argument("ZZ recovery: " + std::to_string(values.size()) + " element values for " +
+                                std::to_string(elements_) + " elements");
   std::vector<double> nodal(weights_.size(), 0.0);
-  for (size_t n = 0; n < weights_.size(); ++n)
-    for (const Weight& w : weights_[n]) nodal[n] += w.w * values.at(w.element);
+  parallel_for(static_cast<std::ptrdiff_t>(nodal.size()), static_cast<std::ptrdiff_t>(nodal.size()), [&](std::ptrdiff_t n) {
+    for (const Weight& w : weights_[static_cast<size_t>(n)]) nodal[static_cast<size_t>(n)] += w.w * values[static_cast<size_t>(w.element)];
+  });
   return nodal;
 }
 

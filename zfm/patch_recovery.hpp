@@ -34,7 +34,7 @@ class PatchRecovery {
   /// the storage: ZFM does this every step.
   void update(const TriangleMesh& mesh, const std::vector<std::vector<int>>& around,
               const std::vector<std::array<int, 2>>& edges);
-  /// Nodal values from element values (one per element).
+  /// Nodal values from element values (one per element; std::invalid_argument otherwise).
   std::vector<double> recover(const std::vector<double>& element_values) const;
 
  private:
@@ -43,6 +43,7 @@ class PatchRecovery {
     double w;
   };
   std::vector<std::vector<Weight>> weights_;  ///< per node
+  size_t elements_ = 0;
 };
 
 }  // namespace fsiv

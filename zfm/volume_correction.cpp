@@ -43,9 +43,10 @@ double residuals(const TriangleMesh& m, bool axisymmetric, VolumeMeasure measure
   const bool nodal = measure == VolumeMeasure::nodal;
   const size_t rows = nodal ? m.nodes() : m.elements();
   std::vector<double> v(rows, 0.0), v0(rows, 0.0);
-  std::vector<std::array<double, 6>> grads(m.elements());
+  std::vector<std::array<double, 6>> grads(entries ? m.elements() : 0);
   for (size_t e = 0; e < m.elements(); ++e) {
-    double ve = element_volume(m, e, axisymmetric, &grads[e]), v0e = reference_volume(m, e, axisymmetric);
+    double ve = element_volume(m, e, axisymmetric, entries ? &grads[e] : nullptr),
+           v0e = reference_volume(m, e, axisymmetric);
     if (nodal)
       for (int n : m.tri[e]) {
         v[n] += ve / 3;
@@ -97,6 +98,8 @@ struct VolumeCorrector::Factor {
   // G the same way: where each gradient entry of `residuals` lands in G's values.
   Sparse G;
   std::vector<int> g_landing;
+  // The last step's first solution: the next step's first guess.
+  Eigen::VectorXd last_y;
   std::vector<Eigen::Triplet<double, int>> entries;
   Eigen::Index g_nonzeros = -1;
   size_t elements = 0;
@@ -135,6 +138,7 @@ VolumeCorrectionReport VolumeCorrector::correct(TriangleMesh& m, const std::vect
   factor_->elements = m.elements();
   factor_->dofs = ndof;
   auto& llt = factor_->llt;
+  constexpr double lambda = 1e-6;
   // The step (G^T G + lambda D) dx = -G^T r is computed in its dual form: by the
   // push-through identity (G^T G + lambda D)^-1 G^T = D^-1 G^T (G D^-1 G^T + lambda I)^-1,
   //   M y = r,  M = G D^-1 G^T + lambda I,   dx = -D^-1 G^T y,
@@ -142,8 +146,9 @@ VolumeCorrectionReport VolumeCorrector::correct(TriangleMesh& m, const std::vect
   // free coordinate: half the size, and a factorization several times cheaper.
   // M changes little from one iteration or step to the next (the nodes move by 1e-5 of a
   // spacing a step on the cavity), so the Cholesky factor of an earlier M is kept and
-  // preconditions conjugate gradients on the current one, to a residual of 1e-12 of r:
-  // the step is the exact one, at a few solves with the kept factor instead of a new
+  // preconditions conjugate gradients on the current one, to a linear residual of a
+  // tenth of the tolerance: the step is an exact one's to well below the tolerance, at a
+  // few solves with the kept factor instead of a new
   // factorization (two thirds of an iteration's cost, and growing faster than the
   // mesh). When CG needs more than max_cg_iterations, M is factored afresh. (Using the
   // kept factor as if it were exact, a chord method, left the error at 1e-11 instead of
@@ -197,39 +202,12 @@ VolumeCorrectionReport VolumeCorrector::correct(TriangleMesh& m, const std::vect
       throw std::runtime_error("ZFM volume correction: CHOLMOD could not factor G D^-1 G^T");
     factor_->factored = true;
   };
-  auto solve = [&](const Sparse& M, const Eigen::VectorXd& r) -> Eigen::VectorXd {
-    if (factor_->factored) {
-      Eigen::VectorXd y = Eigen::VectorXd::Zero(r.size()), res = r, z = llt.solve(res), p = z;
-      double rz = res.dot(z);
-      const double target = 1e-12 * r.norm();
-      for (int k = 0; k < max_cg_iterations && std::isfinite(rz); ++k) {
-        const Eigen::VectorXd Mp = M * p;
-        const double alpha = rz / p.dot(Mp);
-        y += alpha * p;
-        res -= alpha * Mp;
-        if (res.norm() <= target) return y;
-        z = llt.solve(res);
-        const double rz_next = res.dot(z);
-        p = z + (rz_next / rz) * p;
-        rz = rz_next;
-      }
-    }
-    factor(M);
-    return llt.solve(r);
-  };
-  while (rep.final_error > tolerance && rep.iterations < max_iterations) {
-    std::vector<Eigen::Triplet<double, int>>& entries = factor_->entries;
-    entries.clear();
-    Eigen::VectorXd r;
-    residuals(m, axisymmetric, measure_, &dof, r, &entries);
-    Sparse& G = factor_->G;
-    if (factor_->g_landing.size() != entries.size() || G.rows() != r.size()) plan_gradient(entries, r.size());
-    std::fill(G.valuePtr(), G.valuePtr() + G.nonZeros(), 0.0);
-    for (size_t k = 0; k < entries.size(); ++k) G.valuePtr()[factor_->g_landing[k]] += entries[k].value();
-    Eigen::VectorXd diag = Eigen::VectorXd::Zero(ndof);
-    for (int c = 0; c < G.outerSize(); ++c)
-      for (Sparse::InnerIterator it(G, c); it; ++it) diag(c) += it.value() * it.value();
-    const Eigen::VectorXd d_inv = diag.unaryExpr([](double v) { return v > 0 ? 1.0 / v : 0.0; });
+  // M is needed as a matrix only to be factored; conjugate gradients apply it as
+  // G (D^-1 (G^T p)) + lambda p, two products with G, so M is assembled only when it is
+  // factored afresh (assembling it every iteration took 25 ms of 65 at 201^2).
+  Sparse& G = factor_->G;
+  Eigen::VectorXd d_inv;
+  auto assemble = [&]() -> const Sparse& {
     Sparse& M = factor_->M;
     if (factor_->g_nonzeros != G.nonZeros()) plan_product(G);
     std::fill(M.valuePtr(), M.valuePtr() + M.nonZeros(), 0.0);
@@ -240,9 +218,70 @@ VolumeCorrectionReport VolumeCorrector::correct(TriangleMesh& m, const std::vect
       for (Eigen::Index a = begin; a < end; ++a)
         for (Eigen::Index b = begin; b < end; ++b) M.valuePtr()[*landing++] += g[a] * g[b] * d_inv(c);
     }
-    for (int k : factor_->diagonal) M.valuePtr()[k] += 1e-6;
+    for (int k : factor_->diagonal) M.valuePtr()[k] += lambda;
+    return M;
+  };
+  auto apply = [&](const Eigen::VectorXd& p) -> Eigen::VectorXd {
+    Eigen::VectorXd q = d_inv.cwiseProduct(G.transpose() * p);
+    return G * q + lambda * p;
+  };
+  // M y = r to an absolute residual `target`.
+  auto solve = [&](const Eigen::VectorXd& r, double target, const Eigen::VectorXd& guess) -> Eigen::VectorXd {
+    if (factor_->factored) {
+      Eigen::VectorXd y = Eigen::VectorXd::Zero(r.size()), res = r;
+      if (guess.size() == r.size()) {
+        Eigen::VectorXd res_guess = r - apply(guess);
+        if (res_guess.squaredNorm() < r.squaredNorm()) {
+          y = guess;
+          res = std::move(res_guess);
+          if (res.norm() <= target) return y;
+        }
+      }
+      Eigen::VectorXd z = llt.solve(res), p = z;
+      double rz = res.dot(z);
+      for (int k = 0; k < max_cg_iterations && std::isfinite(rz); ++k) {
+        const Eigen::VectorXd Mp = apply(p);
+        const double alpha = rz / p.dot(Mp);
+        y += alpha * p;
+        res -= alpha * Mp;
+        if (res.norm() <= target) return y;
+        z = llt.solve(res);
+        const double rz_next = res.dot(z);
+        p = z + (rz_next / rz) * p;
+        rz = rz_next;
+      }
+    }
+    factor(assemble());
+    return llt.solve(r);
+  };
+  // The first iteration linearizes at the start; the later ones keep its G (a chord
+  // iteration: the nodes have moved by about 1e-3 of a spacing, so each later iteration
+  // gains about three digits) and solve to the same absolute residual. G's refill took
+  // 16 ms of an iteration at 201^2. The first solve starts from the last step's solution.
+  Eigen::VectorXd r;
+  double target = 0, total = 0;
+  bool linearized = false;
+  while (rep.final_error > tolerance && rep.iterations < max_iterations) {
+    if (!linearized) {
+      std::vector<Eigen::Triplet<double, int>>& entries = factor_->entries;
+      entries.clear();
+      total = residuals(m, axisymmetric, measure_, &dof, r, &entries);
+      if (factor_->g_landing.size() != entries.size() || G.rows() != r.size()) plan_gradient(entries, r.size());
+      std::fill(G.valuePtr(), G.valuePtr() + G.nonZeros(), 0.0);
+      for (size_t k = 0; k < entries.size(); ++k) G.valuePtr()[factor_->g_landing[k]] += entries[k].value();
+      Eigen::VectorXd diag = Eigen::VectorXd::Zero(ndof);
+      for (int c = 0; c < G.outerSize(); ++c)
+        for (Sparse::InnerIterator it(G, c); it; ++it) diag(c) += it.value() * it.value();
+      d_inv = diag.unaryExpr([](double v) { return v > 0 ? 1.0 / v : 0.0; });
+      // An inexact Newton step (Eisenstat & Walker 1996): the linear residual need not
+      // fall below a tenth of the tolerance, the nonlinear remainder is larger.
+      target = std::max(1e-12 * r.norm(), 0.1 * tolerance * std::sqrt(total));
+      linearized = true;
+    }
     const std::vector<Point2> before = m.x;
-    Eigen::VectorXd dx = -(d_inv.asDiagonal() * (G.transpose() * solve(M, r)));
+    Eigen::VectorXd y = solve(r, target, rep.iterations == 0 ? factor_->last_y : Eigen::VectorXd());
+    if (rep.iterations == 0) factor_->last_y = y;
+    Eigen::VectorXd dx = -(d_inv.asDiagonal() * (G.transpose() * y));
     // Trust region: no node moves more than max_step in one iteration. Directions that
     // G barely sees (where it is close to rank deficient) would otherwise take large
     // moves for a tiny gain, and the grid's velocity never brings such element-scale
@@ -258,7 +297,9 @@ VolumeCorrectionReport VolumeCorrector::correct(TriangleMesh& m, const std::vect
     for (size_t n = 0; n < m.nodes(); ++n)
       for (int c = 0; c < 2; ++c)
         if (int d = dof[2 * n + c]; d >= 0) m.x[n][c] += dx(d);
-    double err = volume_error(m, axisymmetric, measure_);
+    Eigen::VectorXd r_after;
+    total = residuals(m, axisymmetric, measure_, nullptr, r_after, nullptr);
+    const double err = total > 0 ? std::sqrt(r_after.squaredNorm() / total) : 0.0;
     ++rep.iterations;
     if (!(err < rep.final_error)) {  // no progress (at the least-squares minimum): undo
       m.x = before;
@@ -266,6 +307,7 @@ VolumeCorrectionReport VolumeCorrector::correct(TriangleMesh& m, const std::vect
     }
     bool stalled = err > 0.9 * rep.final_error;  // at the least-squares floor
     rep.final_error = err;
+    r = std::move(r_after);
     if (stalled) break;
   }
   for (size_t n = 0; n < m.nodes(); ++n) rep.max_displacement = std::max(rep.max_displacement, (m.x[n] - start[n]).norm());

@@ -16,11 +16,14 @@
 /// computed in the equivalent dual form (G D^-1 G^T + lambda I) y = r, dx = -D^-1 G^T y
 /// (one unknown per residual instead of per free coordinate), solved by conjugate
 /// gradients preconditioned with a kept CHOLMOD supernodal Cholesky factor of an
-/// earlier M (SuiteSparse), refactored only when CG needs more than 10 iterations (4 or
-/// 5 reach 1e-12 on the cavity). While the mesh's topology and held nodes stay the
-/// same, G and M are refilled in place on their planned patterns, and the ordering and
-/// symbolic factor are kept. Per step on the cavity (bench_solid_step) this took the
-/// correction from 120 to 21 ms at 101^2 and from 1051 to 134 ms at 201^2. The
+/// earlier M (SuiteSparse), refactored only when CG needs more than 10 iterations. CG
+/// applies M as G D^-1 G^T without forming it, stops at a linear residual of a tenth of
+/// the tolerance (an inexact Newton step), and starts from the last step's solution;
+/// the second iteration keeps the first one's G (a chord step). While the mesh's
+/// topology and held nodes stay the same, G (and M, when it is factored) are refilled
+/// in place on their planned patterns, and the ordering and symbolic factor are kept.
+/// Per step on the cavity (bench_solid_step) this took the correction from 120 to 9.7
+/// ms at 101^2 and from 1051 to 58 ms at 201^2. The
 /// Levenberg term makes the step the
 /// smallest one (in the D-norm) when the mesh has more free coordinates than elements,
 /// and the least-squares step when walls hold so many nodes that it has fewer; a trust

@@ -195,7 +195,7 @@ void ZfmSolid::update_stress(Body& b) {
     if (b.zz) b.zz->update(m, b.around, b.edges);
     else b.zz.emplace(m, b.around, b.edges);
     b.nodal_stress.assign(m.nodes(), {0, 0, 0, 0});
-    for (int c = 0; c < 4; ++c) {
+    for (int c = 0; c < (axi ? 4 : 3); ++c) {  // planar: no hoop stress
       std::vector<double> nodal = b.zz->recover(element[c]);
       for (size_t n = 0; n < m.nodes(); ++n) b.nodal_stress[n][c] = nodal[n];
     }
