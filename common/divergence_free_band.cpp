@@ -70,7 +70,10 @@ struct DivergenceFreeBand::Factor {
     const bool pattern = analysed && same_pattern(a, matrix);
     if (pattern && std::equal(a.valuePtr(), a.valuePtr() + a.nonZeros(), matrix.valuePtr())) return;
     matrix = std::move(a);
-    if (!pattern) llt.analyzePattern(matrix);
+    if (!pattern) {
+      use_smallest_factor_ordering(llt.cholmod());
+      llt.analyzePattern(matrix);
+    }
     analysed = true;
     llt.factorize(matrix);
     ++factorizations;

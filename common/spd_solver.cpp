@@ -25,6 +25,12 @@ void use_one_library_thread() {
   (void)done;
 }
 
+void use_smallest_factor_ordering(cholmod_common& common) {
+  common.nmethods = 2;
+  common.method[0].ordering = CHOLMOD_AMD;
+  common.method[1].ordering = CHOLMOD_METIS;
+}
+
 SpdSolver::SpdSolver(std::string name, int refactor_after, double tolerance, int settle_solves)
     : name_(std::move(name)), refactor_after_(refactor_after), tolerance_(tolerance), settle_solves_(settle_solves) {
   use_one_library_thread();
@@ -44,6 +50,7 @@ void SpdSolver::set_matrix(SparseMatrix a) {
 
 void SpdSolver::factor() {
   if (!analysed_) {
+    use_smallest_factor_ordering(llt_.cholmod());
     llt_.analyzePattern(a_);
     analysed_ = true;
   }

@@ -25,6 +25,13 @@ namespace fsiv {
 /// blocks and run OpenMP regions, and the worker threads spin.
 void use_one_library_thread();
 
+/// Lets CHOLMOD's analysis try both AMD and METIS nested dissection and keep the ordering
+/// with the smaller factor. By default it tries METIS only when AMD's factor looks
+/// expensive, and on these 2D meshes and grids it stayed with AMD: METIS's factor of
+/// ZFM's volume-correction system at 201^2 holds 4.39 M entries against 4.93 M, and
+/// each solve reads the factor once forward and once back.
+void use_smallest_factor_ordering(cholmod_common& common);
+
 struct SolveReport {
   int iterations = 0;     ///< PCG iterations; 0 for a direct solve
   bool refactored = false;

@@ -194,6 +194,7 @@ VolumeCorrectionReport VolumeCorrector::correct(TriangleMesh& m, const std::vect
   };
   auto factor = [&](const Sparse& M) {
     if (!factor_->analysed) {
+      use_smallest_factor_ordering(llt.cholmod());
       llt.analyzePattern(M);
       factor_->analysed = true;
     }
