@@ -1,6 +1,7 @@
 #include "run_driver.hpp"
 
 #include <chrono>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <iomanip>
@@ -9,6 +10,7 @@
 #include <sstream>
 
 #include "run_writer.hpp"
+#include "stop_request.hpp"
 
 namespace fsiv {
 
@@ -25,6 +27,14 @@ std::string watchdog(const Simulation& sim) {
   else if (std::max(u, v) > bound)
     os << "|" << (u > v ? "u" : "v") << "| = " << std::max(u, v) << " exceeds watchdog.max_velocity = " << bound;
   return os.str();
+}
+
+const char* signal_name(int sig) {
+  switch (sig) {
+    case SIGINT: return "SIGINT";
+    case SIGTERM: return "SIGTERM";
+    default: return "a signal";
+  }
 }
 
 /// A fixed time.dt beyond the eq. (29) bound: the largest excess so far, warned about once.
@@ -83,6 +93,13 @@ RunSummary run_simulation(Simulation& sim, const RunOptions& opt) {
       sum.reason = "reached time.max_steps";
       break;
     }
+    if (int sig = stop_signal()) {
+      std::ostringstream os;
+      os << signal_name(sig) << " received: stopped after step " << sim.steps() << " at t = " << sim.time();
+      sum.status = "interrupted";
+      sum.reason = os.str();
+      break;
+    }
     saved_vel = sim.velocity();
     saved_p = sim.pressure();
     saved_t = sim.time();
@@ -135,12 +152,12 @@ RunSummary run_simulation(Simulation& sim, const RunOptions& opt) {
     }
   }
   if (opt.progress) std::fprintf(stderr, "\n");
-  if (sum.status == "completed") {
-    if (writer && !wrote_last) writer->write_snapshot(sim);
+  const bool stopped_well = sum.status != "blew_up";
+  if (stopped_well && writer && !wrote_last) writer->write_snapshot(sim);
+  if (sum.status == "completed")
     for (const auto& ref : sc.references) sum.references.push_back(check_reference(sim, ref));
-  }
   sum.steps = sim.steps();
-  sum.t = sum.status == "completed" ? sim.time() : saved_t;
+  sum.t = stopped_well ? sim.time() : saved_t;
   sum.solid_volume_change = sim.solid().diagnostics(false).volume_change;
   sum.wall_s = elapsed();
   if (writer) {

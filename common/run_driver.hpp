@@ -4,7 +4,9 @@
 /// stop, the blow-up watchdog, progress on a terminal, and the reference comparison at
 /// the end. A blow-up (a non-finite field, |u| past watchdog.max_velocity, or a solver
 /// failure) stops the run with the step, time and field named, writes the last good
-/// state as a snapshot, and returns status "blew_up".
+/// state as a snapshot, and returns status "blew_up". A SIGINT or SIGTERM
+/// (stop_request.hpp) stops it between steps: the state reached is written as a final
+/// snapshot, and the status is "interrupted".
 #include <string>
 #include <vector>
 
@@ -25,7 +27,7 @@ struct ReferenceResult {
 };
 
 struct RunSummary {
-  std::string status;  ///< "completed" or "blew_up"
+  std::string status;  ///< "completed", "blew_up" or "interrupted"
   std::string reason;
   long steps = 0;
   double t = 0, wall_s = 0;

@@ -5,6 +5,7 @@
 
 #include "cli_commands.hpp"
 #include "run_writer.hpp"
+#include "stop_request.hpp"
 
 namespace fsiv {
 
@@ -25,7 +26,9 @@ int cli_main(int argc, const char* const* argv) {
   add(add_converge_command);
   add(add_gate_command);
   add(add_report_command);
-  app.footer("Exit codes: 0 success, 1 a check failed, 2 bad input, 3 the simulation blew up.");
+  app.footer(
+      "Exit codes: 0 success, 1 a check failed, 2 bad input, 3 the simulation blew up, 130 or 143 stopped by\n"
+      "SIGINT or SIGTERM (after the step in progress; a second signal stops at once).");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -38,8 +41,14 @@ int cli_main(int argc, const char* const* argv) {
     app.exit(e);
     return exit_bad_input;
   }
-  for (auto& [sub, run] : runners)
-    if (sub->parsed()) return run();
+  try {
+    for (auto& [sub, run] : runners)
+      if (sub->parsed()) return run();
+  } catch (const StopRequested& stop) {
+    std::cerr << "interrupted by signal " << stop.signal
+              << ": each run in progress stopped after its current step and kept its state in its file\n";
+    return exit_interrupted_base + stop.signal;
+  }
   return exit_bad_input;
 }
 

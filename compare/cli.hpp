@@ -8,6 +8,8 @@
 namespace fsiv {
 
 constexpr int exit_ok = 0, exit_check_failed = 1, exit_bad_input = 2, exit_blew_up = 3;
+/// An interrupted command exits with this plus the signal (130 SIGINT, 143 SIGTERM).
+constexpr int exit_interrupted_base = 128;
 
 /// Runs the command line; callable in-process (tests) as well as from main().
 int cli_main(int argc, const char* const* argv);

@@ -10,6 +10,7 @@
 #include "cli_commands.hpp"
 #include "parallel.hpp"
 #include "run_driver.hpp"
+#include "stop_request.hpp"
 #include "solid_factory.hpp"
 
 namespace fsiv {
@@ -127,6 +128,11 @@ int run(const RunArgs& a) {
     if (!s.out.empty()) std::cout << fmt::format("output     {} (ParaView: open the .xmf beside it)\n", s.out);
   }
   if (a.timings && !a.json) print_timings(s, *sim);
+  if (s.status == "interrupted") {
+    std::cerr << "interrupted: " << s.reason << "\n";
+    if (!s.out.empty()) std::cerr << "the state reached is the last snapshot of " << s.out << "\n";
+    return exit_interrupted_base + stop_signal();
+  }
   if (s.status == "blew_up") {
     std::cerr << "error: the simulation blew up: " << s.reason << "\n";
     if (!s.out.empty()) std::cerr << "the last good state is the last snapshot of " << s.out << "\n";
@@ -154,7 +160,9 @@ CommandRunner add_run_command(CLI::App& app) {
       ->check(CLI::Range(0, 1024));
   c->footer(
       "A progress line (step, t, dt, time left) shows on a terminal only. Exit codes: 0 ok, 1 a reference\n"
-      "check in the scene failed, 2 bad input, 3 blow-up (the file keeps the last good state).");
+      "check in the scene failed, 2 bad input, 3 blow-up (the file keeps the last good state), 130 or 143\n"
+      "stopped by SIGINT or SIGTERM after the step in progress (the file keeps the state reached, status\n"
+      "\"interrupted\"; a second signal ends the run at once and leaves RUN.h5.partial).");
   return [a] { return run(*a); };
 }
 

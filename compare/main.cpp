@@ -13,6 +13,7 @@
 #include <cstdlib>
 
 #include "cli.hpp"
+#include "stop_request.hpp"
 
 int main(int argc, char** argv) {
   // The kernels' threads must sleep while they wait, or runs side by side slow each
@@ -23,5 +24,6 @@ int main(int argc, char** argv) {
     setenv("OMP_WAIT_POLICY", "passive", 1);
     execv("/proc/self/exe", argv);  // returns only on failure: then run as we are
   }
+  fsiv::install_stop_handlers();
   return fsiv::cli_main(argc, argv);
 }

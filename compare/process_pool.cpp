@@ -5,10 +5,15 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <csignal>
 #include <cstring>
 #include <map>
 #include <stdexcept>
+#include <thread>
+
+#include "stop_request.hpp"
 
 extern char** environ;
 
@@ -32,27 +37,50 @@ std::vector<JobResult> run_jobs(const std::vector<Job>& jobs, int parallel) {
     posix_spawn_file_actions_init(&actions);
     posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, job.stdout_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, job.stderr_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    // A process group of its own: a Ctrl-C on the terminal reaches the child only
+    // through this pool, once (stop_request.hpp).
+    posix_spawnattr_t attributes;
+    posix_spawnattr_init(&attributes);
+    posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
+    posix_spawnattr_setpgroup(&attributes, 0);
     std::vector<char*> argv;
     for (const auto& a : job.argv) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
     pid_t pid = 0;
-    int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+    int rc = posix_spawn(&pid, argv[0], &actions, &attributes, argv.data(), environ);
     posix_spawn_file_actions_destroy(&actions);
+    posix_spawnattr_destroy(&attributes);
     if (rc != 0) throw std::runtime_error("cannot start " + job.argv[0] + ": " + std::strerror(rc));
+    register_child(pid);
     running[pid] = {k, Clock::now()};
   };
-  while (next < jobs.size() || !running.empty()) {
-    while (next < jobs.size() && static_cast<int>(running.size()) < std::max(1, parallel)) start(next++);
+  int forwarded = 0;
+  while ((next < jobs.size() && !stop_signal()) || !running.empty()) {
+    if (!stop_signal())
+      while (next < jobs.size() && static_cast<int>(running.size()) < std::max(1, parallel)) start(next++);
+    if (int sig = stop_signal(); sig && !forwarded) {  // stop the children after their step, and wait
+      for (const auto& [pid, job] : running) kill(pid, sig);
+      forwarded = sig;
+    }
     int status = 0;
-    pid_t pid = waitpid(-1, &status, 0);
-    if (pid < 0) throw std::runtime_error(std::string("waiting for a child process: ") + std::strerror(errno));
+    pid_t pid = waitpid(-1, &status, WNOHANG);
+    if (pid == 0) {  // none has finished: look at the stop request again shortly
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      continue;
+    }
+    if (pid < 0) {
+      if (errno == EINTR) continue;
+      throw std::runtime_error(std::string("waiting for a child process: ") + std::strerror(errno));
+    }
     auto it = running.find(pid);
     if (it == running.end()) continue;
+    unregister_child(pid);
     JobResult& r = results[it->second.first];
     r.wall_s = std::chrono::duration<double>(Clock::now() - it->second.second).count();
     r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
     running.erase(it);
   }
+  if (int sig = stop_signal()) throw StopRequested{sig};
   return results;
 }
 

@@ -19,7 +19,9 @@ struct JobResult {
 };
 
 /// Runs the jobs, at most `parallel` at once; returns when all have finished.
-/// Throws std::runtime_error if a process cannot be started.
+/// Throws std::runtime_error if a process cannot be started. On a stop request
+/// (stop_request.hpp) it starts no more, forwards the signal to the running children,
+/// waits for them, and throws StopRequested.
 std::vector<JobResult> run_jobs(const std::vector<Job>& jobs, int parallel);
 
 /// The path of the running executable (/proc/self/exe).

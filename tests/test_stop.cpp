@@ -1,0 +1,145 @@
+// A graceful stop (common/stop_request.hpp): fsiv run and fsiv pair, started as
+// processes, are sent SIGTERM or SIGINT while they step. They must finish the step in
+// progress, keep the state reached in a complete run file with status "interrupted",
+// exit with 128 + the signal, and leave no child behind. A second signal, or SIGKILL,
+// ends the run at once; its RUN.h5.partial must still open.
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "run_file.hpp"
+#include "test_support.hpp"
+
+extern char** environ;
+
+namespace fsiv {
+namespace {
+
+/// Starts the built fsiv with ARGS, its output into DIR/out.txt and DIR/err.txt.
+pid_t start_fsiv(const std::vector<std::string>& args, const std::string& dir) {
+  std::vector<std::string> all{FSIV_CLI};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, (dir + "/out.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, (dir + "/err.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = 0;
+  int rc = posix_spawn(&pid, FSIV_CLI, &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  REQUIRE(rc == 0);
+  return pid;
+}
+
+/// Waits until PATH exists (the run has written its first snapshot), then a little more.
+void wait_for(const std::string& path, double settle_s) {
+  for (int k = 0; k < 600 && !std::filesystem::exists(path); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  REQUIRE(std::filesystem::exists(path));
+  std::this_thread::sleep_for(std::chrono::duration<double>(settle_s));
+}
+
+/// waitpid's status, within a minute.
+int wait_exit(pid_t pid) {
+  int status = 0;
+  for (int k = 0; k < 1200; ++k) {
+    if (waitpid(pid, &status, WNOHANG) == pid) return status;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, &status, 0);
+  FAIL("fsiv did not stop within a minute of the signal");
+  return status;
+}
+
+/// The run file's status, and that its last snapshot holds the last step's time.
+void check_interrupted(const std::string& path, const std::string& signal) {
+  INFO(path);
+  REQUIRE(std::filesystem::exists(path));
+  CHECK_FALSE(std::filesystem::exists(path + ".partial"));
+  RunFile f(path);
+  CHECK(f.attribute("status") == "interrupted");
+  CHECK_THAT(f.attribute("stop_reason"), Catch::Matchers::Contains(signal + " received"));
+  const std::vector<double> t = f.series("t");
+  REQUIRE(t.size() > 1);
+  CHECK(f.snapshot_times().back() == t.back());
+}
+
+std::string cavity_51() { return test::scene_path("cavity_elastic_wall"); }
+
+}  // namespace
+
+TEST_CASE("fsiv run stops on SIGTERM and SIGINT after its step, with the state reached") {
+  for (auto [sig, name, code] : {std::tuple{SIGTERM, "SIGTERM", 143}, std::tuple{SIGINT, "SIGINT", 130}}) {
+    const std::string dir = test::scratch_dir(std::string("stop_run_") + name), out = dir + "/run.h5";
+    pid_t pid = start_fsiv({"run", cavity_51(), "--set", "grid.nx=51", "--set", "grid.ny=51", "--solid", "sls",
+                            "--out", out, "--threads", "1"},
+                           dir);
+    wait_for(out + ".partial", 1.0);
+    kill(pid, sig);
+    int status = wait_exit(pid);
+    INFO(name);
+    REQUIRE(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == code);
+    check_interrupted(out, name);
+  }
+}
+
+TEST_CASE("A second signal, or SIGKILL, ends fsiv run at once; the .partial file still opens") {
+  for (bool twice : {true, false}) {
+    const std::string dir = test::scratch_dir(twice ? "stop_twice" : "stop_kill"), out = dir + "/run.h5";
+    pid_t pid = start_fsiv({"run", cavity_51(), "--set", "grid.nx=51", "--set", "grid.ny=51", "--solid", "zfm",
+                            "--out", out, "--threads", "1"},
+                           dir);
+    wait_for(out + ".partial", 1.0);
+    if (twice) {
+      // Two signals while it is stopped, delivered together when it continues: the same
+      // signal twice would be delivered once, and a run that stops faster than the
+      // second arrives never sees it.
+      kill(pid, SIGSTOP);
+      kill(pid, SIGINT);
+      kill(pid, SIGTERM);
+      kill(pid, SIGCONT);
+    } else {
+      kill(pid, SIGKILL);
+    }
+    int status = wait_exit(pid);
+    REQUIRE(WIFSIGNALED(status));
+    if (twice) CHECK((WTERMSIG(status) == SIGTERM || WTERMSIG(status) == SIGINT));
+    else CHECK(WTERMSIG(status) == SIGKILL);
+    RunFile f(out + ".partial");
+    CHECK(f.snapshot_times().size() >= 1);
+    CHECK(f.grid().nx == 51);
+  }
+}
+
+TEST_CASE("fsiv pair forwards SIGTERM to its runs, waits for them, and leaves no child") {
+  const std::string dir = test::scratch_dir("stop_pair"), runs = dir + "/pair";
+  pid_t pid = start_fsiv({"pair", cavity_51(), "--set", "grid.nx=51", "--set", "grid.ny=51", "--out", runs}, dir);
+  wait_for(runs + "/zfm.h5.partial", 1.0);
+  wait_for(runs + "/sls.h5.partial", 0.0);
+  kill(pid, SIGTERM);
+  int status = wait_exit(pid);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 143);
+  for (const char* b : {"sls", "zfm"}) check_interrupted(runs + "/" + b + ".h5", "SIGTERM");
+  // No process still runs with this output folder in its command line.
+  for (const auto& p : std::filesystem::directory_iterator("/proc")) {
+    std::ifstream cmd(p.path() / "cmdline");
+    std::string line((std::istreambuf_iterator<char>(cmd)), std::istreambuf_iterator<char>());
+    CHECK(line.find(runs + "/") == std::string::npos);
+  }
+}
+
+}  // namespace fsiv
