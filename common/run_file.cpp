@@ -1,11 +1,27 @@
 #include "run_file.hpp"
 
 #include <cmath>
+#include <fstream>
 #include <stdexcept>
 
 namespace fsiv {
 
-RunFile::RunFile(const std::string& path) : file_(std::make_unique<Hdf5File>(path, Hdf5File::Mode::read)) {
+namespace {
+
+/// Opens `path` for reading, or says why a run file cannot be there.
+std::unique_ptr<Hdf5File> open_run_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": no such file, or it cannot be read");
+  char head[8] = {};
+  in.read(head, sizeof head);
+  if (std::string(head, static_cast<size_t>(in.gcount())) != std::string("\x89HDF\r\n\x1a\n", 8))
+    throw std::runtime_error(path + ": not an HDF5 file, so not a run file (fsiv run writes RUN.h5)");
+  return std::make_unique<Hdf5File>(path, Hdf5File::Mode::read);
+}
+
+}  // namespace
+
+RunFile::RunFile(const std::string& path) : path_(path), file_(open_run_file(path)) {
   const Hdf5Group& root = file_->root();
   if (!root.has("grid") || !root.has("snapshots"))
     throw std::runtime_error(path + ": not an fsiv run file (no /grid or /snapshots)");
@@ -43,7 +59,9 @@ StoredField RunFile::field(int k, const std::string& name) const {
   else throw std::invalid_argument("unknown field '" + name + "'; valid: u, v, p");
   f.values = s.read(dataset);
   if (f.values.size() != static_cast<size_t>(f.ni) * f.nj)
-    throw std::runtime_error("snapshot " + names_[static_cast<size_t>(k)] + ": " + dataset + " has the wrong size");
+    throw std::runtime_error(path_ + ", snapshot " + names_[static_cast<size_t>(k)] + ": " + dataset + " holds " +
+                             std::to_string(f.values.size()) + " values, not " + std::to_string(f.ni) + " x " +
+                             std::to_string(f.nj) + " (the grid's): the file is damaged");
   return f;
 }
 
@@ -56,6 +74,17 @@ bool RunFile::has_series(const std::string& name) const { return file_->root().o
 std::vector<double> RunFile::snapshot_dataset(int k, const std::string& name) const {
   Hdf5Group s = file_->root().open_group("snapshots").open_group(names_.at(static_cast<size_t>(k)));
   return s.has(name) ? s.read(name) : std::vector<double>{};
+}
+
+std::vector<double> RunFile::cell_dataset(int k, const std::string& name, int components) const {
+  std::vector<double> values = snapshot_dataset(k, name);
+  const size_t expected = static_cast<size_t>(grid_.nx) * grid_.ny * components;
+  if (!values.empty() && values.size() != expected)
+    throw std::runtime_error(path_ + ", snapshot " + names_.at(static_cast<size_t>(k)) + ": " + name + " holds " +
+                             std::to_string(values.size()) + " values, not " + std::to_string(grid_.ny) + " x " +
+                             std::to_string(grid_.nx) + (components > 1 ? " x " + std::to_string(components) : "") +
+                             " (the grid's cells): the file is damaged");
+  return values;
 }
 
 }  // namespace fsiv

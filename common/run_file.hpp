@@ -41,8 +41,17 @@ class RunFile {
   bool has_series(const std::string& name) const;
   /// Any dataset of snapshot k (e.g. "solid_phi_s", "velocity_cell"); empty if absent.
   std::vector<double> snapshot_dataset(int k, const std::string& name) const;
+  /// A cell dataset of snapshot k with `components` values a cell; empty if absent.
+  /// Throws std::runtime_error, naming the file, snapshot and dataset, if its size is not
+  /// nx * ny * components.
+  std::vector<double> cell_dataset(int k, const std::string& name, int components = 1) const;
+  /// Whether the run ended and closed its file: a RUN.h5.partial of a run that was
+  /// killed, or is still going, has the status "running" and no stop reason.
+  bool finished() const { return file_->root().has_attribute("stop_reason"); }
+  const std::string& path() const { return path_; }
 
  private:
+  std::string path_;
   std::unique_ptr<Hdf5File> file_;
   Grid grid_;
   std::vector<std::string> names_;

@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 #include <sys/stat.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +11,7 @@
 
 #include "cli.hpp"
 #include "cli_commands.hpp"
+#include "line_sample.hpp"
 #include "run_comparison.hpp"
 #include "study_runs.hpp"
 #include "scene.hpp"
@@ -82,6 +84,11 @@ struct CompareArgs {
 };
 
 int compare(const CompareArgs& a) {
+  for (double t : a.times)
+    if (!std::isfinite(t)) {
+      std::cerr << "error: --time must be a finite number (a snapshot's time; the nearest snapshot is compared)\n";
+      return exit_bad_input;
+    }
   try {
     RunComparison c = compare_runs(a.a, a.b, a.times, a.line);
     if (a.json)
@@ -126,7 +133,8 @@ int pair(const PairArgs& a) {
   std::string dir = a.out.empty() ? "pair-" + stem : a.out;
   try {
     load_scene(a.scene, a.sets);  // bad input stops here, before any run starts
-  } catch (const SceneError& e) {
+    if (!a.line.empty()) parse_grid_line(a.line);
+  } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return exit_bad_input;
   }

@@ -2,6 +2,7 @@
 // observed orders, and error against run time.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -11,6 +12,7 @@
 #include "cli.hpp"
 #include "cli_commands.hpp"
 #include "line_sample.hpp"
+#include "solid_factory.hpp"
 #include "study_runs.hpp"
 
 namespace fsiv {
@@ -51,7 +53,25 @@ std::string ladder_table(const LadderStudy& s, const std::string& norm) {
 int converge(const ConvergeArgs& a) {
   std::vector<int> cells;
   try {
-    for (const auto& c : split(a.ladder)) cells.push_back(std::stoi(c));
+    for (const auto& c : split(a.ladder)) {
+      size_t used = 0;
+      int n = 0;
+      try {
+        n = std::stoi(c, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || used != c.size())
+        throw std::invalid_argument("--ladder: '" + c + "' is not a cell count; give them comma-separated, e.g. 51,101,201");
+      cells.push_back(n);
+    }
+    const std::vector<std::string> known = built_solid_backends();
+    for (const auto& b : split(a.backends))
+      if (std::find(known.begin(), known.end(), b) == known.end()) {
+        std::string list;
+        for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+        throw std::invalid_argument("--backends: '" + b + "' is not a solid back-end; built: " + list);
+      }
     Scene base = load_scene(a.scene, a.sets);
     for (const LadderLevel& l : ladder_levels(base, cells)) {  // every level's scene is valid before any run
       std::vector<std::string> sets = a.sets;

@@ -130,6 +130,13 @@ std::vector<Gate> read_gate_file(const std::string& path) {
       fail("metric", "'" + g.metric + "' is not one of " + joined(valid) + " for this gate");
     g.scene = resolve_scene(g.scene, path);
     if (!std::filesystem::exists(g.scene)) fail("scene", "no such file: " + g.scene);
+    // The scene with the gate's overrides must load, or every run of the gate would stop
+    // at once and the gate fail for a reason that is the file's.
+    try {
+      load_scene(g.scene, g.sets);
+    } catch (const SceneError& e) {
+      fail(g.sets.empty() ? "scene" : "set", e.what());
+    }
     out.push_back(g);
   }
   return out;

@@ -35,6 +35,10 @@ double last_or_zero(const RunFile& r, const std::string& name) {
 
 RunFacts read_run_facts(const std::string& path) {
   RunFile r(path);
+  if (!r.finished())
+    throw std::runtime_error(path + ": the run has not finished (status \"running\"): a .partial file belongs to a run "
+                             "that is still going or was killed; compare the RUN.h5 of a run that ended, or "
+                             "run it again");
   RunFacts f;
   f.path = path;
   f.backend = r.attribute("solid_backend");
@@ -100,8 +104,11 @@ RunComparison compare_runs(const std::string& pa, const std::string& pb, const s
   for (auto [ka, kb] : pairs) {
     ComparedTime c;
     c.t = a.snapshot_time(ka);
-    auto phi_a = a.snapshot_dataset(ka, "solid_phi_s"), phi_b = b.snapshot_dataset(kb, "solid_phi_s");
-    auto vel_a = a.snapshot_dataset(ka, "velocity_cell"), vel_b = b.snapshot_dataset(kb, "velocity_cell");
+    auto phi_a = a.cell_dataset(ka, "solid_phi_s"), phi_b = b.cell_dataset(kb, "solid_phi_s");
+    auto vel_a = a.cell_dataset(ka, "velocity_cell", 3), vel_b = b.cell_dataset(kb, "velocity_cell", 3);
+    for (const RunFile* r : {&a, &b})
+      if ((r == &a ? vel_a : vel_b).empty())
+        throw std::runtime_error(r->path() + ": a snapshot has no velocity_cell: the file is damaged");
     const size_t cells = static_cast<size_t>(g.nx) * g.ny;
     std::vector<double> diff(cells), zero(cells, 0.0), w(cells), w_solid(cells, 0.0);
     for (int j = 0; j < g.ny; ++j)

@@ -1,11 +1,14 @@
 // Bad input, table-driven: each row is a command line, the exit code it must give, words
 // its message must contain, and the rule that a rejected run leaves no file behind.
 // Rows reach a shipped scene at its own size (or 16 x 16 with five steps) through --set,
-// scene files written here, and run files of a short run.
+// scene and gate files written here, and run files of a short run, some damaged here.
+#include <hdf5.h>
+
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <regex>
 #include <set>
@@ -64,6 +67,33 @@ std::string fmt_pair(double x, double y) {
   return os.str();
 }
 
+/// Copies the run file `from` to `to` and damages it there with the HDF5 C API.
+void damage_copy(const std::string& from, const std::string& to, const std::function<void(hid_t)>& damage) {
+  fs::copy_file(from, to, fs::copy_options::overwrite_existing);
+  hid_t file = H5Fopen(to.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  REQUIRE(file >= 0);
+  damage(file);
+  H5Fclose(file);
+}
+
+/// Replaces dataset `name` of snapshot 000000 with 10 doubles.
+void shorten(hid_t file, const std::string& name) {
+  const std::string path = "/snapshots/000000/" + name;
+  REQUIRE(H5Ldelete(file, path.c_str(), H5P_DEFAULT) >= 0);
+  const hsize_t n = 10;
+  const std::vector<double> ten(n, 0.0);
+  hid_t space = H5Screate_simple(1, &n, nullptr);
+  hid_t set = H5Dcreate2(file, path.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, ten.data());
+  H5Dclose(set);
+  H5Sclose(space);
+}
+
+/// The text of one [[gate]] on the scene, with extra lines.
+std::string gate_text(const std::string& scene, const std::string& lines) {
+  return "[[gate]]\nname = \"g\"\nscene = \"" + scene + "\"\n" + lines;
+}
+
 }  // namespace
 
 TEST_CASE("Bad input: every row exits with its code, names what is wrong and leaves no file", "[cli]") {
@@ -80,6 +110,30 @@ TEST_CASE("Bad input: every row exits with its code, names what is wrong and lea
   REQUIRE(cli_main({"run", vortex, "--out", good_dir + "/good.h5", "--set", "grid.nx=16", "--set", "grid.ny=16",
                     "--set", "time.max_steps=4", "--set", "output.interval=0", "--quiet"}) == exit_ok);
   const std::string good = good_dir + "/good.h5";
+  // Run files that are damaged, unfinished, on another grid, or not run files at all.
+  REQUIRE(cli_main({"run", vortex, "--out", good_dir + "/good24.h5", "--set", "grid.nx=24", "--set", "grid.ny=16",
+                    "--set", "time.max_steps=2", "--set", "output.interval=0", "--quiet"}) == exit_ok);
+  damage_copy(good, good_dir + "/unfinished.h5.partial", [](hid_t f) {
+    REQUIRE(H5Adelete(f, "stop_reason") >= 0);
+  });
+  damage_copy(good, good_dir + "/short_velocity.h5", [](hid_t f) { shorten(f, "velocity_cell"); });
+  damage_copy(good, good_dir + "/short_u.h5", [](hid_t f) { shorten(f, "u_xface"); });
+  H5Fclose(H5Fcreate((good_dir + "/empty.h5").c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
+  // Gate files with one bad entry each.
+  auto gate_file = [&](const std::string& name, const std::string& lines) {
+    std::ofstream(good_dir + "/" + name) << gate_text(vortex, lines);
+    return good_dir + "/" + name;
+  };
+  const std::string bound = "backend = \"none\"\nmetric = \"completed\"\nmin = 1\n";
+  const std::string gate_set = gate_file("set.toml", bound + "set = [\"grid.nx=-3\"]\n");
+  const std::string gate_metric = gate_file("metric.toml", "backend = \"none\"\nmetric = \"speed\"\nmax = 1\n");
+  const std::string gate_backend = gate_file("backend.toml", "backend = \"sps\"\nmetric = \"completed\"\nmin = 1\n");
+  const std::string gate_bounds = gate_file("bounds.toml", "backend = \"none\"\nmetric = \"completed\"\nmin = 2\nmax = 1\n");
+  const std::string gate_unbounded = gate_file("unbounded.toml", "backend = \"none\"\nmetric = \"completed\"\n");
+  const std::string gate_ladder = gate_file("ladder.toml", "backend = \"sls\"\nmetric = \"order\"\nladder = [16, 32, 64]\nmin = 1\n");
+  std::ofstream(good_dir + "/noscene.toml")
+      << "[[gate]]\nname = \"g\"\nscene = \"no_such_scene.toml\"\n" << bound;
+  const std::string gate_noscene = good_dir + "/noscene.toml";
   // A bow-tie polygon and a scene whose body is one.
   const std::string bowtie =
       soft_disk_with_region(R"(type = "polygon", vertices = [[0.3, 0.3], [0.7, 0.7], [0.7, 0.3], [0.3, 0.7]])");
@@ -138,8 +192,56 @@ TEST_CASE("Bad input: every row exits with its code, names what is wrong and lea
        R"(empty\.toml: the file holds no \[\[gate\]\] table)"},
       {"a gate file that does not parse", {"gate", "DIR/bowtie.toml", "--out", "DIR/gates"}, exit_bad_input,
        R"(bowtie\.toml:\d+: .*unknown key; a gate file holds \[\[gate\]\] tables)"},
+      {"a gate whose --set breaks its scene", {"gate", gate_set, "--out", "DIR/gates"}, exit_bad_input,
+       R"(set\.toml:\d+: gate\.set: .*grid\.nx: needs at least 4 cells)"},
+      {"a gate with an unknown metric", {"gate", gate_metric, "--out", "DIR/gates"}, exit_bad_input,
+       R"(metric\.toml:\d+: gate\.metric: 'speed' is not one of)"},
+      {"a gate with an unknown back-end", {"gate", gate_backend, "--out", "DIR/gates"}, exit_bad_input,
+       R"(backend\.toml:\d+: gate\.backend: 'sps' is not one of sls, zfm, none, pair)"},
+      {"a gate whose min is above its max", {"gate", gate_bounds, "--out", "DIR/gates"}, exit_bad_input,
+       R"(gate\.min: is above max)"},
+      {"a gate with no bound", {"gate", gate_unbounded, "--out", "DIR/gates"}, exit_bad_input, R"(give a bound: max, min or both)"},
+      {"a ladder gate with no line", {"gate", gate_ladder, "--out", "DIR/gates"}, exit_bad_input, R"(gate\.line: is required)"},
+      {"a gate whose scene does not exist", {"gate", gate_noscene, "--out", "DIR/gates"}, exit_bad_input,
+       R"(gate\.scene: no such file: .*no_such_scene\.toml)"},
+      // Run files given to compare and sample.
+      {"compare an unfinished run (.partial)", {"compare", good_dir + "/unfinished.h5.partial", good}, exit_bad_input,
+       R"(the run has not finished \(status "running"\): a \.partial file belongs to a run)"},
+      {"compare a run whose velocity has the wrong shape", {"compare", good_dir + "/short_velocity.h5", good, "--time", "0"},
+       exit_bad_input, R"(short_velocity\.h5, snapshot 000000: velocity_cell holds 10 values, not 16 x 16 x 3 .*damaged)"},
+      {"sample a run whose u has the wrong size", {"sample", good_dir + "/short_u.h5", "--line", "x=0.5", "--time", "0"},
+       exit_bad_input, R"(short_u\.h5, snapshot 000000: u_xface holds 10 values, not 17 x 16 .*damaged)"},
+      {"compare runs on different grids", {"compare", good, good_dir + "/good24.h5"}, exit_bad_input,
+       R"(are on different grids \(16 x 16 and 24 x 16\))"},
+      {"compare a scene file as a run", {"compare", vortex, good}, exit_bad_input, R"(taylor_green\.toml: not an HDF5 file, so not a run file)"},
+      {"sample a scene file as a run", {"sample", vortex, "--line", "x=0.5"}, exit_bad_input, R"(not an HDF5 file, so not a run file)"},
+      {"compare an HDF5 file that is not a run", {"compare", good_dir + "/empty.h5", good}, exit_bad_input,
+       R"(empty\.h5: not an fsiv run file \(no /grid or /snapshots\))"},
+      {"compare --time nan", {"compare", good, good, "--time", "nan"}, exit_bad_input, R"(--time must be a finite number)"},
+      {"compare --line x=nan", {"compare", good, good, "--line", "x=nan"}, exit_bad_input, R"(no finite number after '=')"},
+      {"sample a file that does not exist", {"sample", "DIR/none.h5", "--line", "x=0.5"}, exit_bad_input, R"(File does not exist)"},
+      // Studies: refused before any run starts.
+      {"converge --ladder 16,abc,64", {"converge", vortex, "--ladder", "16,abc,64", "--line", "y=0.5", "--out", "DIR/cv"},
+       exit_bad_input, R"(--ladder: 'abc' is not a cell count)"},
+      {"converge --backends sls,foo", {"converge", vortex, "--ladder", "16,32,64", "--line", "y=0.5", "--backends", "sls,foo",
+                                       "--out", "DIR/cv"},
+       exit_bad_input, R"(--backends: 'foo' is not a solid back-end; built: none, sls, zfm)"},
+      {"converge --ladder 64,32,16", {"converge", vortex, "--ladder", "64,32,16", "--line", "y=0.5", "--out", "DIR/cv"},
+       exit_bad_input, R"(ladder levels must be increasing)"},
+      {"converge --ladder 16,32", {"converge", vortex, "--ladder", "16,32", "--line", "y=0.5", "--out", "DIR/cv"},
+       exit_bad_input, R"(three or more levels)"},
+      {"pair --line q=1", {"pair", vortex, "--line", "q=1", "--out", "DIR/pair"}, exit_bad_input, R"(a line reads x=VALUE or y=VALUE)"},
+      // Scene overrides of the wrong kind.
+      {"--set an unknown key", run16(cavity, {"grid.nz=3"}), exit_bad_input, R"(\(--set\): grid\.nz: unknown key)"},
+      {"--set without a value", run16(cavity, {"grid.nx"}), exit_bad_input, R"(grid\.nx: an override reads key=value)"},
+      {"--solid foo", {"run", cavity, "--out", "DIR/run.h5", "--solid", "foo"}, exit_bad_input,
+       R"(solid\.backend: unknown value 'foo'; valid: none, sls, zfm)"},
+      {"grid.nx = 1.5", run16(cavity, {"grid.nx=1.5"}), exit_bad_input, R"(grid\.nx: expected an integer, got a float)"},
+      {"a density that is a string", run16(cavity, {"fluids.0.density=\"water\""}), exit_bad_input,
+       R"(fluids\.0\.density: expected a number, got a string)"},
+      {"time.end = -1", run16(cavity, {"time.end=-1"}), exit_bad_input, R"(time\.end: the end time cannot be negative)"},
   };
-  REQUIRE(rows.size() >= 33);
+  REQUIRE(rows.size() >= 60);
   for (const Row& row : rows) {
     INFO(row.what);
     const std::string dir = test::scratch_dir(std::string("bad_input_rows"));
