@@ -1,5 +1,7 @@
 #include "hdf5_file.hpp"
 
+#include <algorithm>
+
 #include <stdexcept>
 
 namespace fsiv {
@@ -60,6 +62,22 @@ std::vector<std::string> Hdf5Group::children() const {
   std::vector<std::string> names;
   H5Literate(id_, H5_INDEX_NAME, H5_ITER_INC, nullptr, collect_name, &names);
   return names;
+}
+
+std::vector<hsize_t> Hdf5Group::dims(const std::string& name) const {
+  H5O_info_t info;
+#if H5_VERSION_GE(1, 12, 0)
+  if (H5Oget_info_by_name3(id_, name.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0) fail("no object " + name, path_);
+#else
+  if (H5Oget_info_by_name2(id_, name.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0) fail("no object " + name, path_);
+#endif
+  if (info.type != H5O_TYPE_DATASET) return {};
+  Handle set{H5Dopen2(id_, name.c_str(), H5P_DEFAULT), H5Dclose};
+  Handle space{H5Dget_space(set.id), H5Sclose};
+  const int rank = H5Sget_simple_extent_ndims(space.id);
+  std::vector<hsize_t> out(static_cast<size_t>(std::max(rank, 0)));
+  if (rank > 0) H5Sget_simple_extent_dims(space.id, out.data(), nullptr);
+  return out;
 }
 
 template <class T>

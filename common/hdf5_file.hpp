@@ -26,6 +26,8 @@ class Hdf5Group {
   Hdf5Group create_group(const std::string& name);
   Hdf5Group open_group(const std::string& name) const;
   std::vector<std::string> children() const;
+  /// The dimensions of dataset `name` (empty for a group or a scalar).
+  std::vector<hsize_t> dims(const std::string& name) const;
 
   void write(const std::string& name, const std::vector<double>& data, std::vector<hsize_t> dims = {});
   void write(const std::string& name, const std::vector<int>& data, std::vector<hsize_t> dims = {});

@@ -24,8 +24,6 @@ const std::vector<std::string>& series_names() {
   return names;
 }
 
-std::string basename(const std::string& path) { return path.substr(path.find_last_of('/') + 1); }
-
 }  // namespace
 
 RunWriter::RunWriter(const std::string& path, const Simulation& sim)
@@ -98,7 +96,7 @@ void RunWriter::write_fields(const Grid& g, const VelocityField& vel, const Cell
       s.write("solid_phi_s", phi.interior(), {ny, nx});
     }
   }
-  snapshots_.push_back({name, t, extras ? extras->solid().snapshot_meshes() : std::vector<SnapshotMesh>{}});
+  snapshots_.push_back({name, t, snapshot_datasets(s), extras ? extras->solid().snapshot_meshes() : std::vector<SnapshotMesh>{}});
   file_->flush();
 }
 
@@ -134,51 +132,7 @@ void RunWriter::finish(const std::string& status, const std::string& reason, lon
   if (std::rename(partial_.c_str(), path_.c_str()) != 0)
     throw std::runtime_error("cannot rename " + partial_ + " to " + path_);
   finished_ = true;
-  write_xdmf();
-}
-
-void RunWriter::write_xdmf() const {
-  std::string xmf = path_.substr(0, path_.rfind(".h5") == std::string::npos ? path_.size() : path_.rfind(".h5")) + ".xmf";
-  std::string h5 = basename(path_);
-  std::string tmp = xmf + ".partial";
-  {
-    std::ofstream out(tmp);
-    int nx = grid_.nx, ny = grid_.ny;
-    auto item = [&](const std::string& dims, const std::string& dataset) {
-      return "<DataItem Dimensions=\"" + dims + "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" + h5 +
-             ":" + dataset + "</DataItem>";
-    };
-    std::string cells = std::to_string(ny) + " " + std::to_string(nx);
-    out << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
-        << "  <Grid Name=\"run\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-    for (const SnapshotEntry& snap : snapshots_) {
-      std::string base = "/snapshots/" + snap.name + "/";
-      const bool spatial = !snap.meshes.empty();
-      if (spatial)
-        out << "   <Grid Name=\"" << snap.name << "\" GridType=\"Collection\" CollectionType=\"Spatial\">\n"
-            << "    <Time Value=\"" << snap.t << "\"/>\n";
-      out << "   <Grid Name=\"" << (spatial ? "fluid" : snap.name) << "\" GridType=\"Uniform\">\n";
-      if (!spatial) out << "    <Time Value=\"" << snap.t << "\"/>\n";
-      out << "    <Topology TopologyType=\"2DRectMesh\" Dimensions=\"" << ny + 1 << " " << nx + 1 << "\"/>\n"
-          << "    <Geometry GeometryType=\"VXVY\">\n     " << item(std::to_string(nx + 1), "/grid/x_nodes")
-          << "\n     " << item(std::to_string(ny + 1), "/grid/y_nodes") << "\n    </Geometry>\n"
-          << "    <Attribute Name=\"p\" AttributeType=\"Scalar\" Center=\"Cell\">\n     "
-          << item(cells, base + "p_cell") << "\n    </Attribute>\n"
-          << "    <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Cell\">\n     "
-          << item(cells + " 3", base + "velocity_cell") << "\n    </Attribute>\n"
-          << "   </Grid>\n";
-      for (const SnapshotMesh& mesh : snap.meshes)
-        out << "   <Grid Name=\"" << mesh.name << "\" GridType=\"Uniform\">\n"
-            << "    <Topology TopologyType=\"Triangle\" NumberOfElements=\"" << mesh.triangles << "\">\n"
-            << "     <DataItem Dimensions=\"" << mesh.triangles << " 3\" NumberType=\"Int\" Format=\"HDF\">" << h5 << ":"
-            << base << mesh.name << "_triangles</DataItem>\n    </Topology>\n"
-            << "    <Geometry GeometryType=\"XY\">\n     " << item(std::to_string(mesh.nodes) + " 2", base + mesh.name + "_nodes")
-            << "\n    </Geometry>\n   </Grid>\n";
-      if (spatial) out << "   </Grid>\n";
-    }
-    out << "  </Grid>\n </Domain>\n</Xdmf>\n";
-  }
-  std::rename(tmp.c_str(), xmf.c_str());
+  write_xdmf(path_, grid_, snapshots_);
 }
 
 }  // namespace fsiv

@@ -1,6 +1,6 @@
 #pragma once
 /// \file run_writer.hpp
-/// One HDF5 file per run, plus an XDMF sidecar that ParaView opens (File > Open RUN.xmf).
+/// One HDF5 file per run, plus XDMF sidecars that ParaView opens (File > Open RUN.xmf).
 ///
 ///   /            attributes: scene_file, version, coordinates, solid_backend, status,
 ///                stop_reason, steps, t_final, wall_s
@@ -13,8 +13,8 @@
 ///                solid_max_velocity_inside, solid_max_stress,
 ///                solid_elastic_energy, solid_max_displacement, solid_max_stretch
 ///                and solid_<name> for each of the back-end's extra diagnostics
-/// The XDMF sidecar shows the grid fields and, for a Lagrangian back-end, its meshes
-/// (SolidModel::snapshot_meshes) at each snapshot time.
+/// The XDMF sidecars (xdmf_writer.hpp) show every cell field of the snapshots (RUN.xmf)
+/// and, for a Lagrangian back-end, each mesh with its node fields (RUN_MESH.xmf).
 ///   /snapshots/NNNNNN   attributes time, step, last_good; datasets
 ///                u_xface [ny][nx+1], v_yface [ny+1][nx], p_cell [ny][nx],
 ///                velocity_cell [ny][nx][3] (face averages, for ParaView), with a solid
@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "simulation.hpp"
+#include "xdmf_writer.hpp"
 
 namespace fsiv {
 /// This build's version (git describe at configure time), as the run files record it.
@@ -57,17 +58,11 @@ class RunWriter {
  private:
   void write_fields(const Grid& g, const VelocityField& vel, const CellField& p, double t, long step,
                     bool last_good, const Simulation* extras);
-  void write_xdmf() const;
 
   std::string path_, partial_;
   std::unique_ptr<Hdf5File> file_;
   Grid grid_;
-  struct SnapshotEntry {
-    std::string name;  ///< group name
-    double t;
-    std::vector<SnapshotMesh> meshes;
-  };
-  std::vector<SnapshotEntry> snapshots_;
+  std::vector<XdmfSnapshot> snapshots_;
   std::vector<std::string> names_;
   std::vector<std::vector<double>> series_;
   bool finished_ = false;

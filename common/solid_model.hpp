@@ -56,9 +56,13 @@ struct SolidDiagnostics {
 
 /// A triangle mesh a back-end writes into each snapshot, for the XDMF sidecar (ParaView):
 /// datasets NAME_nodes [nodes][2] (double) and NAME_triangles [triangles][3] (int).
+/// A mesh a back-end writes into each snapshot: NAME_nodes (nodes x 2), NAME_triangles
+/// (triangles x 3), and scalar node fields NAME_FIELD (one value a node), which the XDMF
+/// sidecar shows (ParaView's Xdmf3 readers skip a column cut from a wider dataset).
 struct SnapshotMesh {
   std::string name;
   size_t nodes = 0, triangles = 0;
+  std::vector<std::string> node_fields;
 };
 
 class SolidModel {

@@ -1,5 +1,5 @@
 // Output: the HDF5 file round-trips (fsiv sample on it reproduces the in-memory field),
-// the XDMF sidecar points at datasets that exist, nothing partial is left behind, and
+// the XDMF sidecars point at datasets that exist and show every field, nothing partial is left behind, and
 // a blow-up exits 3 with a readable, finite last snapshot.
 #include <catch2/catch.hpp>
 #include <filesystem>
@@ -7,6 +7,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <set>
 #include <sstream>
 
 #include "cli.hpp"
@@ -107,6 +108,60 @@ TEST_CASE("fsiv sample reports a bad field, line or file with exit 2", "[output]
   CHECK(code == exit_bad_input);
   std::cerr.rdbuf(old);
   CHECK(err.str().find("lies outside") != std::string::npos);
+}
+
+namespace {
+
+/// The datasets an XDMF file names (FILE.h5:/path), each checked to exist in `h5`, and
+/// the names of its attributes.
+std::pair<int, std::set<std::string>> check_xdmf(const std::string& xmf, const std::string& h5) {
+  std::ifstream in(xmf);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string t = text.str();
+  const std::string stem = fs::path(h5).filename().string();
+  std::regex item(std::regex_replace(stem, std::regex(R"(\.)"), R"(\.)") + R"(:(/[A-Za-z0-9_/]+))");
+  Hdf5File file(h5, Hdf5File::Mode::read);
+  int items = 0;
+  for (auto it = std::sregex_iterator(t.begin(), t.end(), item); it != std::sregex_iterator(); ++it) {
+    const std::string path = (*it)[1];
+    INFO(xmf << " names " << path);
+    CHECK(H5Lexists(file.root().id(), path.c_str(), H5P_DEFAULT) > 0);
+    ++items;
+  }
+  std::set<std::string> names;
+  std::regex attribute(R"re(<Attribute Name="([^"]+)")re");
+  for (auto it = std::sregex_iterator(t.begin(), t.end(), attribute); it != std::sregex_iterator(); ++it)
+    names.insert((*it)[1]);
+  return {items, names};
+}
+
+}  // namespace
+
+TEST_CASE("The XDMF sidecars show every cell field, and ZFM's mesh in a file of its own with its node fields",
+          "[output]") {
+  for (const std::string backend : {"sls", "zfm"}) {
+    INFO(backend);
+    const std::string dir = test::scratch_dir("xdmf_" + backend), out = dir + "/wall.h5";
+    int code = -1;
+    capture_stdout({"run", test::scene_path("cavity_elastic_wall"), "--set", "grid.nx=24", "--set", "grid.ny=24",
+                    "--set", "time.max_steps=3", "--solid", backend, "--out", out, "--quiet"},
+                   code);
+    REQUIRE(code == exit_ok);
+    auto [items, names] = check_xdmf(dir + "/wall.xmf", out);
+    std::set<std::string> expected{"p", "velocity", "solid_phi_s"};
+    if (backend == "sls") expected.insert({"sls_wall_X", "sls_wall_Y", "sls_wall_phi_s"});
+    else expected.insert({"zfm_wall_phi_s"});
+    CHECK(names == expected);
+    CHECK(items == static_cast<int>(2 * (2 + expected.size())));  // 2 snapshots x (x, y and each field)
+    CHECK(fs::exists(dir + "/wall_zfm_wall.xmf") == (backend == "zfm"));
+    if (backend == "zfm") {
+      auto [mesh_items, mesh_names] = check_xdmf(dir + "/wall_zfm_wall.xmf", out);
+      CHECK(mesh_items == 2 * (2 + 6));  // triangles, nodes; six node fields
+      CHECK(mesh_names == std::set<std::string>{"reference_X", "reference_Y", "stress_xx", "stress_yy", "stress_xy",
+                                                "stress_hoop"});
+    }
+  }
 }
 
 TEST_CASE("A blow-up stops with exit 3, names step, time and field, and keeps the last good state", "[output][cli]") {

@@ -531,27 +531,34 @@ void ZfmSolid::set_displacement(size_t k, const std::function<std::array<double,
 
 std::vector<SnapshotMesh> ZfmSolid::snapshot_meshes() const {
   std::vector<SnapshotMesh> out;
-  for (const Body& b : bodies_) out.push_back({"zfm_" + b.spec.name, b.mesh.nodes(), b.mesh.elements()});
+  for (const Body& b : bodies_)
+    out.push_back({"zfm_" + b.spec.name, b.mesh.nodes(), b.mesh.elements(),
+                   {"reference_X", "reference_Y", "stress_xx", "stress_yy", "stress_xy", "stress_hoop"}});
   return out;
 }
 
 void ZfmSolid::write(Hdf5Group& snapshot) const {
   const std::vector<hsize_t> dims{static_cast<hsize_t>(grid_.ny), static_cast<hsize_t>(grid_.nx)};
+  static const char* stress_names[4] = {"stress_xx", "stress_yy", "stress_xy", "stress_hoop"};
   for (const Body& b : bodies_) {
     const TriangleMesh& m = b.mesh;
-    std::vector<double> x, X, stress;
+    std::vector<double> x, X(m.nodes()), Y(m.nodes());
+    std::array<std::vector<double>, 4> stress;
+    for (auto& c : stress) c.resize(m.nodes());
     std::vector<int> tri;
     for (size_t n = 0; n < m.nodes(); ++n) {
       x.insert(x.end(), {m.x[n].x(), m.x[n].y()});
-      X.insert(X.end(), {m.X[n].x(), m.X[n].y()});
-      stress.insert(stress.end(), b.nodal_stress[n].begin(), b.nodal_stress[n].end());
+      X[n] = m.X[n].x();
+      Y[n] = m.X[n].y();
+      for (int c = 0; c < 4; ++c) stress[static_cast<size_t>(c)][n] = b.nodal_stress[n][static_cast<size_t>(c)];
     }
     for (const auto& t : m.tri) tri.insert(tri.end(), t.begin(), t.end());
     const std::string base = "zfm_" + b.spec.name + "_";
     snapshot.write(base + "nodes", x, {m.nodes(), 2});
-    snapshot.write(base + "reference", X, {m.nodes(), 2});
     snapshot.write(base + "triangles", tri, {m.elements(), 3});
-    snapshot.write(base + "stress", stress, {m.nodes(), 4});
+    snapshot.write(base + "reference_X", X);
+    snapshot.write(base + "reference_Y", Y);
+    for (int c = 0; c < 4; ++c) snapshot.write(base + stress_names[c], stress[static_cast<size_t>(c)]);
     snapshot.write(base + "phi_s", b.phi_s.interior(), dims);
   }
 }
