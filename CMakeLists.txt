@@ -31,7 +31,15 @@ find_package(fmt REQUIRED)
 find_package(muparser REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(Catch2 2.13 REQUIRED)
+include(CTest)  # BUILD_TESTING (ON by default): the tests and their Catch2
+if(BUILD_TESTING)
+  # Catch2 v3 where it is packaged (Debian 13, Ubuntu 24.04), else v2.13 (Debian 12);
+  # tests/catch.hpp hides the difference.
+  find_package(Catch2 3 QUIET)
+  if(NOT Catch2_FOUND)
+    find_package(Catch2 2.13 REQUIRED)
+  endif()
+endif()
 
 # SuiteSparse 5.12 ships no CMake config and no .pc file.
 find_path(SUITESPARSE_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
@@ -58,5 +66,6 @@ add_subdirectory(sls)
 add_subdirectory(zfm)
 add_subdirectory(compare)
 
-enable_testing()
-add_subdirectory(tests)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

@@ -6,11 +6,20 @@ target_link_libraries(fsiv_metrics PUBLIC fsiv_common PRIVATE fmt::fmt tomlplusp
 find_package(Python3 REQUIRED COMPONENTS Interpreter)  # report.py: matplotlib, h5py
 add_library(fsiv_cli cli.cpp cli_compare.cpp cli_converge.cpp cli_gate.cpp cli_run.cpp cli_sample.cpp process_pool.cpp
   solid_factory.cpp study_runs.cpp)
+include(GNUInstallDirs)
 target_compile_definitions(fsiv_cli PRIVATE FSIV_PYTHON="${Python3_EXECUTABLE}"
-                                            FSIV_REPORT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/report.py")
+                                            FSIV_REPORT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/report.py"
+                                            FSIV_REPORT_INSTALL_DIR="${CMAKE_INSTALL_DATADIR}/fsiv")
 target_include_directories(fsiv_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fsiv_cli PUBLIC fsiv_common fsiv_metrics fsiv_sls fsiv_zfm
   PRIVATE CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 
 add_executable(fsiv main.cpp)
 target_link_libraries(fsiv PRIVATE fsiv_cli)
+
+# `cmake --install build --prefix PREFIX`: PREFIX/bin/fsiv, PREFIX/share/fsiv/report.py
+# (which the installed fsiv finds beside it), and the shipped scenes, gates and
+# reference data under PREFIX/share/fsiv/data.
+install(TARGETS fsiv RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES report.py DESTINATION ${CMAKE_INSTALL_DATADIR}/fsiv)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/fsiv/data)

@@ -21,5 +21,8 @@ CommandRunner add_gate_command(CLI::App& app);
 /// Writes DIR/report.html (compare/report.py) from DIR/compare.json and DIR/converge.json,
 /// with interface overlays at the snapshots nearest `overlay_times` (none: four spread).
 int make_report(const std::string& dir, bool quiet, const std::vector<double>& overlay_times = {});
+/// report.py: $FSIV_REPORT_SCRIPT if set, else the installed copy (PREFIX/share/fsiv/,
+/// found from the executable's folder), else the source tree's.
+std::string report_script();
 
 }  // namespace fsiv

@@ -104,10 +104,27 @@ int compare(const CompareArgs& a) {
 
 }  // namespace
 
+std::string report_script() {
+  if (const char* env = std::getenv("FSIV_REPORT_SCRIPT"); env && *env) return env;
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const std::filesystem::path installed = exe.parent_path().parent_path() / FSIV_REPORT_INSTALL_DIR / "report.py";
+    if (std::filesystem::exists(installed)) return installed.string();
+  }
+  return FSIV_REPORT_SCRIPT;
+}
+
 int make_report(const std::string& dir, bool quiet, const std::vector<double>& overlay_times) {
   const char* env = std::getenv("FSIV_PYTHON");
   std::string python = env && *env ? env : FSIV_PYTHON;
-  std::string cmd = python + " '" + FSIV_REPORT_SCRIPT + "' '" + dir + "'";
+  const std::string script = report_script();
+  if (!std::filesystem::exists(script)) {
+    std::cerr << "error: the report script " << script
+              << " is missing: reinstall fsiv, or point FSIV_REPORT_SCRIPT at compare/report.py\n";
+    return exit_bad_input;
+  }
+  std::string cmd = python + " '" + script + "' '" + dir + "'";
   for (double t : overlay_times) cmd += fmt::format(" {:.17g}", t);
   if (quiet) cmd += " > /dev/null";
   int rc = std::system(cmd.c_str());

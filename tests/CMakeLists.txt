@@ -1,17 +1,24 @@
-# Tests: Catch2 v2 registered with CTest. Labels: "long" marks studies that run on
-# demand (ctest -L long); CI runs everything else (ctest -LE long).
+# Tests: Catch2 (v3, or v2.13; catch.hpp) registered with CTest. Labels: "long" marks
+# studies that run on demand (ctest -L long); CI runs everything else (ctest -LE long).
 include(Catch)
-add_library(catch_main OBJECT catch_main.cpp)
-target_link_libraries(catch_main PUBLIC Catch2::Catch2)
+if(Catch2_VERSION VERSION_GREATER_EQUAL 3)
+  add_library(catch_main INTERFACE)
+  target_link_libraries(catch_main INTERFACE Catch2::Catch2WithMain)
+  set(FSIV_CATCH2_DEFINITION FSIV_CATCH2_V3)
+else()
+  add_library(catch_main OBJECT catch_main.cpp)
+  target_link_libraries(catch_main PUBLIC Catch2::Catch2)
+  set(FSIV_CATCH2_DEFINITION "")
+endif()
 
 add_library(fsiv_test_support STATIC test_support.cpp)
-target_link_libraries(fsiv_test_support PUBLIC fsiv_cli Catch2::Catch2)
-target_compile_definitions(fsiv_test_support PUBLIC FSIV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(fsiv_test_support PUBLIC fsiv_cli Catch2::Catch2 catch_main)
+target_compile_definitions(fsiv_test_support PUBLIC FSIV_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ${FSIV_CATCH2_DEFINITION})
 
 # Catch cases tagged [long] become CTest tests labelled "long"; the others get the
 # labels given here.
 function(fsiv_test name)
-  add_executable(${name} ${name}.cpp $<TARGET_OBJECTS:catch_main>)
+  add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE fsiv_test_support)
   catch_discover_tests(${name} TEST_SPEC "~[long]" TEST_PREFIX "${name}: "
                        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} PROPERTIES LABELS "${ARGN}")

@@ -24,9 +24,9 @@
 #include <array>
 #include <utility>
 
+#include "parallel.hpp"
 #include "scene.hpp"
 #include "simulation.hpp"
-#include "parallel.hpp"
 #include "sls_solid.hpp"
 #include "solid_factory.hpp"
 #include "zfm_solid.hpp"

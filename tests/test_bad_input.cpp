@@ -4,7 +4,6 @@
 // scene and gate files written here, and run files of a short run, some damaged here.
 #include <hdf5.h>
 
-#include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +13,7 @@
 #include <set>
 #include <sstream>
 
+#include "catch.hpp"
 #include "cli.hpp"
 #include "run_file.hpp"
 #include "test_support.hpp"
@@ -47,7 +47,6 @@ std::string run_row(const Row& row, const std::string& dir, int& code) {
   const std::string out = test::capture(args, code, err);
   return err + out;
 }
-
 
 /// The shipped soft disk in shear (disk_soft_shear.toml) with its body's region table
 /// given instead of the disk.

@@ -10,9 +10,9 @@
 // extrema that high-accuracy (spectral and very fine grid) studies report for Re = 100,
 // u_min -0.21404, v_max 0.17957, v_min -0.25380 (quoted from that literature, not from
 // a shipped table): a solver that converges to a wrong answer fails here.
-#include <catch2/catch.hpp>
 #include <cstdio>
 
+#include "catch.hpp"
 #include "run_driver.hpp"
 #include "test_support.hpp"
 

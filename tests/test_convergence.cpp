@@ -1,10 +1,10 @@
 // Spatial (and temporal, dt ~ h) order of the fluid solver against exact solutions:
 // the planar Taylor-Green vortex (periodic) and an axisymmetric manufactured solution
 // with the axis, a moving wall and advection (data/scenes/axisym_manufactured.toml).
-#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
 
+#include "catch.hpp"
 #include "test_support.hpp"
 
 using namespace fsiv;

@@ -1,10 +1,10 @@
 // The energy check of the solid coupling (data/scenes/disk_taylor_green.toml): a soft
 // disk in a decaying Taylor-Green vortex. With no source of energy, kinetic plus elastic
 // energy can only decay; a coupling that creates energy shows up as a rise.
-#include <catch2/catch.hpp>
 #include <algorithm>
 #include <cstdio>
 
+#include "catch.hpp"
 #include "solid_factory.hpp"
 #include "test_support.hpp"
 

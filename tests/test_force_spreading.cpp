@@ -2,11 +2,11 @@
 // energy's gradient, and spreading them is the adjoint of the node velocity's
 // interpolation, so the fluid's power on the faces equals the nodes' power.
 #include <Eigen/LU>
-#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
 #include <random>
 
+#include "catch.hpp"
 #include "force_spreading.hpp"
 #include "mesh_generation.hpp"
 #include "shape.hpp"

@@ -1,9 +1,9 @@
 // Balanced hydrostatics: two fluid layers at rest, density ratio 1000, gravity on.
 // The projection must balance rho g with the discrete pressure gradient exactly.
-#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
 
+#include "catch.hpp"
 #include "test_support.hpp"
 
 using namespace fsiv;

@@ -1,10 +1,10 @@
 // The level-set toolkit on its own: transport of Zalesak's disk and of a disk in the
 // single-vortex flow (prescribed velocity, no flow solve), re-initialization, and the
 // curvature of a disk and a sphere.
-#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
 
+#include "catch.hpp"
 #include "contour.hpp"
 #include "fluid_model.hpp"
 #include "level_set.hpp"

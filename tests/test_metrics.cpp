@@ -1,11 +1,11 @@
 // compare/metrics: interface distance, difference norms, observed orders, Richardson;
 // the shipped gate files.
-#include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "catch.hpp"
 #include "gate_file.hpp"
 #include "metrics.hpp"
 

@@ -1,11 +1,11 @@
 // Properties of the discrete operators that the projection method relies on.
-#include <catch2/catch.hpp>
 #include <random>
 
+#include "catch.hpp"
 #include "operators.hpp"
 #include "spd_solver.hpp"
-#include "weighted_gram.hpp"
 #include "test_support.hpp"
+#include "weighted_gram.hpp"
 
 using namespace fsiv;
 

@@ -1,7 +1,6 @@
 // Output: the HDF5 file round-trips (fsiv sample on it reproduces the in-memory field),
 // the XDMF sidecars point at datasets that exist and show every field, nothing partial is left behind, and
 // a blow-up exits 3 with a readable, finite last snapshot.
-#include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -10,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "catch.hpp"
 #include "cli.hpp"
 #include "run_driver.hpp"
 #include "run_file.hpp"

@@ -1,13 +1,13 @@
 // Strict scene reading: every kind of bad input names the file, the line and the key,
 // the CLI exits with code 2, and nothing is written. Shipped scenes open with a comment
 // block saying what they are, their reference, the expected result and how to run them.
-#include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <regex>
 #include <sstream>
 
+#include "catch.hpp"
 #include "cli.hpp"
 #include "run_writer.hpp"
 #include "test_support.hpp"

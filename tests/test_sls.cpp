@@ -1,7 +1,6 @@
 // The SLS back-end: the exact periodic state of the Couette sandwich
 // (data/scenes/couette_elastic_layer.toml; Sugiyama et al. 2011), the two coupling
 // forms, rigid rotation (data/scenes/disk_rigid_rotation.toml) and the elastic-wall cavity.
-#include <catch2/catch.hpp>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -10,6 +9,7 @@
 #include <vector>
 
 #include "boundary.hpp"
+#include "catch.hpp"
 #include "divergence_free_band.hpp"
 #include "level_set.hpp"
 #include "sls_solid.hpp"
@@ -17,7 +17,6 @@
 #include "test_support.hpp"
 
 using namespace fsiv;
-
 
 TEST_CASE("SLS Couette sandwich: within 2 % of V at 64 cells, order >= 0.9 to 128", "[sls]") {
   auto e64 = test::couette_errors(64, "sls"), e128 = test::couette_errors(128, "sls");

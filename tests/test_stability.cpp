@@ -7,7 +7,6 @@
 // displacement scales like 1 / mu_s. Both back-ends must show it at 33^2; ZFM at 51^2
 // to t = 10 is the long test below (x 1000 is in data/gates/stability.toml).
 #include <algorithm>
-#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -15,6 +14,7 @@
 #include <regex>
 #include <sstream>
 
+#include "catch.hpp"
 #include "cli.hpp"
 #include "couette_exact.hpp"
 #include "fluid_model.hpp"

@@ -9,11 +9,11 @@
 // the shear force was blind to a velocity alternating cell by cell, and max |u| inside
 // fell like 1/t instead (solid_coupling.hpp): 2.2e-5 (SLS) and 1.8e-5 (ZFM) at t = 8
 // before sigma_xy was taken at the nodes.
-#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
 #include <string>
 
+#include "catch.hpp"
 #include "solid_factory.hpp"
 #include "test_support.hpp"
 

@@ -9,7 +9,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <catch2/catch.hpp>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -17,6 +16,7 @@
 #include <thread>
 #include <vector>
 
+#include "catch.hpp"
 #include "run_file.hpp"
 #include "test_support.hpp"
 
@@ -70,7 +70,7 @@ void check_interrupted(const std::string& path, const std::string& signal) {
   CHECK_FALSE(std::filesystem::exists(path + ".partial"));
   RunFile f(path);
   CHECK(f.attribute("status") == "interrupted");
-  CHECK_THAT(f.attribute("stop_reason"), Catch::Matchers::Contains(signal + " received"));
+  CHECK(f.attribute("stop_reason").find(signal + " received") != std::string::npos);
   const std::vector<double> t = f.series("t");
   REQUIRE(t.size() > 1);
   CHECK(f.snapshot_times().back() == t.back());

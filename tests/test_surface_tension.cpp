@@ -2,10 +2,10 @@
 // planar and axisymmetric; its spurious currents under refinement; their decay with
 // gravity off; and (label long) Lamb's frequency of an oscillating drop.
 #include <Eigen/Dense>
-#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
 
+#include "catch.hpp"
 #include "fluid_model.hpp"
 #include "test_support.hpp"
 

@@ -9,10 +9,10 @@
 // re-initialization and the stress near a wall.
 #include <omp.h>
 
-#include <catch2/catch.hpp>
 #include <cstdio>
 #include <set>
 
+#include "catch.hpp"
 #include "parallel.hpp"
 #include "solid_factory.hpp"
 #include "test_support.hpp"

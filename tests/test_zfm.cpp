@@ -1,14 +1,14 @@
 // The ZFM back-end: Zienkiewicz-Zhu recovery, the volume correction, and the scenes of
 // the SLS issue (Couette sandwich, rigid motion) with solid.backend = "zfm".
 #include <algorithm>
-#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
 
+#include "catch.hpp"
 #include "mesh_generation.hpp"
 #include "patch_recovery.hpp"
-#include "solid_coupling.hpp"
 #include "simulation.hpp"
+#include "solid_coupling.hpp"
 #include "solid_factory.hpp"
 #include "test_support.hpp"
 #include "volume_correction.hpp"
