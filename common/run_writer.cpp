@@ -1,6 +1,12 @@
 #include "run_writer.hpp"
 
+#include <fcntl.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 
 #ifndef FSIV_VERSION
@@ -26,8 +32,31 @@ const std::vector<std::string>& series_names() {
 
 }  // namespace
 
+RunWriter::Lock::Lock(const std::string& run) : path_(run + ".lock") {
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    const int fd = open(path_.c_str(), O_CREAT | O_EXCL | O_WRONLY, 0644);
+    if (fd >= 0) {
+      const std::string pid = std::to_string(getpid()) + "\n";
+      const bool written = write(fd, pid.data(), pid.size()) == static_cast<ssize_t>(pid.size());
+      close(fd);
+      if (!written) break;
+      return;
+    }
+    if (errno != EEXIST) break;
+    long owner = 0;
+    std::ifstream(path_) >> owner;
+    if (owner > 0 && kill(static_cast<pid_t>(owner), 0) == 0)
+      throw std::runtime_error(run + ": another fsiv (pid " + std::to_string(owner) +
+                               ") is writing this run; wait for it, or give another --out");
+    std::remove(path_.c_str());  // its writer has died (killed): take the lock over
+  }
+  throw std::runtime_error("cannot create " + path_ + ": " + std::strerror(errno));
+}
+
+RunWriter::Lock::~Lock() { std::remove(path_.c_str()); }
+
 RunWriter::RunWriter(const std::string& path, const Simulation& sim)
-    : path_(path), partial_(path + ".partial"), grid_(sim.grid()), names_(series_names()) {
+    : lock_(path), path_(path), partial_(path + ".partial"), grid_(sim.grid()), names_(series_names()) {
   for (const auto& region : sim.fluid().region_names()) names_.push_back("volume_" + region);
   if (sim.solid().present())
   {

@@ -59,6 +59,20 @@ class RunWriter {
   void write_fields(const Grid& g, const VelocityField& vel, const CellField& p, double t, long step,
                     bool last_good, const Simulation* extras);
 
+  /// RUN.h5.lock, holding the writer's pid while it writes: a second fsiv given the
+  /// same --out (two gate commands on one folder) is refused instead of writing the
+  /// same .partial; a lock whose process has died is taken over.
+  class Lock {
+   public:
+    explicit Lock(const std::string& path);
+    ~Lock();
+    Lock(const Lock&) = delete;
+    Lock& operator=(const Lock&) = delete;
+
+   private:
+    std::string path_;
+  };
+  Lock lock_;
   std::string path_, partial_;
   std::unique_ptr<Hdf5File> file_;
   Grid grid_;

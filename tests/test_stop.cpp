@@ -2,7 +2,8 @@
 // processes, are sent SIGTERM or SIGINT while they step. They must finish the step in
 // progress, keep the state reached in a complete run file with status "interrupted",
 // exit with 128 + the signal, and leave no child behind. A second signal, or SIGKILL,
-// ends the run at once; its RUN.h5.partial must still open.
+// ends the run at once; its RUN.h5.partial must still open. Two runs on one output path
+// must not both write it.
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
@@ -122,6 +123,42 @@ TEST_CASE("A second signal, or SIGKILL, ends fsiv run at once; the .partial file
     CHECK(f.snapshot_times().size() >= 1);
     CHECK(f.grid().nx == 51);
   }
+}
+
+TEST_CASE("Two runs given one --out: the second is refused and the first's file stays whole; a dead writer's lock is "
+          "taken over") {
+  const std::string dir = test::scratch_dir("stop_lock"), out = dir + "/run.h5";
+  const std::vector<std::string> run{"run", cavity_51(), "--set", "grid.nx=51", "--set", "grid.ny=51", "--solid", "sls",
+                                     "--out", out, "--threads", "1"};
+  pid_t first = start_fsiv(run, dir);
+  wait_for(out + ".partial", 0.5);
+  const std::string second_dir = dir + "/second";
+  std::filesystem::create_directories(second_dir);
+  int status = wait_exit(start_fsiv(run, second_dir));
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 2);
+  std::ifstream err(second_dir + "/err.txt");
+  std::string message((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
+  CHECK(message.find("another fsiv (pid " + std::to_string(first) + ") is writing this run") != std::string::npos);
+  kill(first, SIGTERM);
+  status = wait_exit(first);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 143);
+  check_interrupted(out, "SIGTERM");
+  CHECK_FALSE(std::filesystem::exists(out + ".lock"));
+  // A writer killed outright leaves its lock; the next run on that path takes it over.
+  pid_t killed = start_fsiv(run, dir);
+  wait_for(out + ".partial", 0.5);
+  kill(killed, SIGKILL);
+  wait_exit(killed);
+  REQUIRE(std::filesystem::exists(out + ".lock"));
+  std::vector<std::string> short_run = run;
+  short_run.insert(short_run.end(), {"--set", "time.max_steps=3"});
+  status = wait_exit(start_fsiv(short_run, dir));
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 0);
+  CHECK(RunFile(out).attribute("status") == "completed");
+  CHECK_FALSE(std::filesystem::exists(out + ".lock"));
 }
 
 TEST_CASE("fsiv pair forwards SIGTERM to its runs, waits for them, and leaves no child") {

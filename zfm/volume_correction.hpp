@@ -22,8 +22,8 @@
 /// the second iteration keeps the first one's G (a chord step). While the mesh's
 /// topology and held nodes stay the same, G (and M, when it is factored) are refilled
 /// in place on their planned patterns, and the ordering and symbolic factor are kept.
-/// Per step on the cavity (bench_solid_step) this took the correction from 120 to 9.7
-/// ms at 101^2 and from 1051 to 58 ms at 201^2. The
+/// Per step on the cavity (bench_solid_step) this took the correction from 120 to 9.1
+/// ms at 101^2 and from 1051 to 54 ms at 201^2. The
 /// Levenberg term makes the step the
 /// smallest one (in the D-norm) when the mesh has more free coordinates than elements,
 /// and the least-squares step when walls hold so many nodes that it has fewer; a trust
