@@ -13,7 +13,9 @@ endif()
 
 add_library(fsiv_test_support STATIC test_support.cpp)
 target_link_libraries(fsiv_test_support PUBLIC fsiv_cli Catch2::Catch2 catch_main)
-target_compile_definitions(fsiv_test_support PUBLIC FSIV_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ${FSIV_CATCH2_DEFINITION})
+target_compile_definitions(fsiv_test_support PUBLIC FSIV_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ${FSIV_CATCH2_DEFINITION}
+                                                   PRIVATE FSIV_CLI="$<TARGET_FILE:fsiv>")
+add_dependencies(fsiv_test_support fsiv)
 
 # Catch cases tagged [long] become CTest tests labelled "long"; the others get the
 # labels given here.

@@ -4,21 +4,17 @@
 // most two steps. Every case must end by itself within its time limit with an exit code
 // fsiv documents (0 to 3), never by a signal; and a rejected case (exit 2) must leave no
 // file behind. The seed is fixed, so a failure names a case that reproduces.
-#include <fcntl.h>
-#include <signal.h>
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <random>
 #include <regex>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "catch.hpp"
@@ -90,41 +86,6 @@ std::string mutate(std::string text, std::mt19937& rng, std::string& what) {
   }
 }
 
-struct Outcome {
-  bool finished = false;  ///< within the time limit
-  int status = 0;         ///< waitpid's
-};
-
-/// fsiv ARGS in a process of its own, its output into `log`.
-Outcome run_fsiv(const std::vector<std::string>& args, const std::string& log) {
-  std::vector<std::string> all{FSIV_CLI};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const pid_t pid = fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    dup2(fd, STDOUT_FILENO);
-    dup2(fd, STDERR_FILENO);
-    execv(FSIV_CLI, argv.data());
-    _exit(127);
-  }
-  Outcome o;
-  const auto start = std::chrono::steady_clock::now();
-  while (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() < case_limit_s) {
-    if (waitpid(pid, &o.status, WNOHANG) == pid) {
-      o.finished = true;
-      return o;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  kill(pid, SIGKILL);
-  waitpid(pid, &o.status, 0);
-  return o;
-}
-
 }  // namespace
 
 TEST_CASE("Fuzz: 200 mutated scenes end with a documented exit code, and a rejected one leaves no file") {
@@ -145,14 +106,14 @@ TEST_CASE("Fuzz: 200 mutated scenes end with a documented exit code, and a rejec
     const std::string file = case_dir + "/scene.toml";
     std::ofstream(file) << text;
     const std::string log = dir + "/" + std::to_string(k) + ".log";
-    Outcome o = run_fsiv({"run", file, "--out", case_dir + "/run.h5", "--set", "time.max_steps=2", "--threads", "1",
-                          "--quiet"},
-                         log);
+    const pid_t pid = fsiv::test::spawn_fsiv(
+        {"run", file, "--out", case_dir + "/run.h5", "--set", "time.max_steps=2", "--threads", "1", "--quiet"}, log);
+    const std::optional<int> status = fsiv::test::wait_for_exit(pid, case_limit_s);
     INFO("case " << k << ": " << scene.filename().string() << ", " << what << "\n" << read_file(log));
-    REQUIRE(o.finished);  // not a hang
-    REQUIRE_FALSE(WIFSIGNALED(o.status));
-    REQUIRE(WIFEXITED(o.status));
-    const int code = WEXITSTATUS(o.status);
+    REQUIRE(status);  // not a hang
+    REQUIRE_FALSE(WIFSIGNALED(*status));
+    REQUIRE(WIFEXITED(*status));
+    const int code = WEXITSTATUS(*status);
     CHECK(code >= 0);
     CHECK(code <= 3);
     if (code == 2) {

@@ -4,9 +4,7 @@
 // exit with 128 + the signal, and leave no child behind. A second signal, or SIGKILL,
 // ends the run at once; its RUN.h5.partial must still open. Two runs on one output path
 // must not both write it.
-#include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -21,27 +19,12 @@
 #include "run_file.hpp"
 #include "test_support.hpp"
 
-extern char** environ;
-
 namespace fsiv {
 namespace {
 
 /// Starts the built fsiv with ARGS, its output into DIR/out.txt and DIR/err.txt.
 pid_t start_fsiv(const std::vector<std::string>& args, const std::string& dir) {
-  std::vector<std::string> all{FSIV_CLI};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, (dir + "/out.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, (dir + "/err.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = 0;
-  int rc = posix_spawn(&pid, FSIV_CLI, &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  REQUIRE(rc == 0);
-  return pid;
+  return test::spawn_fsiv(args, dir + "/out.txt", dir + "/err.txt");
 }
 
 /// Waits until PATH exists (the run has written its first snapshot), then a little more.
@@ -53,15 +36,9 @@ void wait_for(const std::string& path, double settle_s) {
 
 /// waitpid's status, within a minute.
 int wait_exit(pid_t pid) {
-  int status = 0;
-  for (int k = 0; k < 1200; ++k) {
-    if (waitpid(pid, &status, WNOHANG) == pid) return status;
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  kill(pid, SIGKILL);
-  waitpid(pid, &status, 0);
-  FAIL("fsiv did not stop within a minute of the signal");
-  return status;
+  std::optional<int> status = test::wait_for_exit(pid, 60);
+  if (!status) FAIL("fsiv did not stop within a minute of the signal");
+  return *status;
 }
 
 /// The run file's status, and that its last snapshot holds the last step's time.

@@ -2,8 +2,11 @@
 /// \file test_support.hpp
 /// Helpers shared by the tests: shipped scenes by name, runs to a time, error norms
 /// against an exact velocity, observed orders, scratch folders.
+#include <sys/types.h>
+
 #include <array>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -56,5 +59,12 @@ std::string body_in_box_scene(const std::string& backend, bool axisymmetric);
 std::string scratch_dir(const std::string& name);
 /// Runs `fsiv ARGS` in this process: returns its stdout, sets its exit code and stderr.
 std::string capture(const std::vector<std::string>& args, int& code, std::string& err);
+
+/// Starts the built fsiv with ARGS as a child process, its stdout into `out_path` and its
+/// stderr into `err_path` (into `out_path` too if empty); returns its pid.
+pid_t spawn_fsiv(const std::vector<std::string>& args, const std::string& out_path, const std::string& err_path = "");
+/// waitpid's status of the child within `limit_s` seconds; none, after a SIGKILL, if it
+/// had not ended by then.
+std::optional<int> wait_for_exit(pid_t pid, double limit_s);
 
 }  // namespace fsiv::test
