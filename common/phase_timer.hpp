@@ -30,20 +30,10 @@ class Stopwatch {
   std::chrono::steady_clock::time_point start_;
 };
 
-/// Adds the lifetime of the object to one phase's slot.
-class ScopedPhase {
+/// A Stopwatch on one phase's slot of a step's times.
+class ScopedPhase : public Stopwatch {
  public:
-  ScopedPhase(PhaseTimes& times, Phase p)
-      : slot_(times[static_cast<int>(p)]), start_(std::chrono::steady_clock::now()) {}
-  ~ScopedPhase() {
-    slot_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  }
-  ScopedPhase(const ScopedPhase&) = delete;
-  ScopedPhase& operator=(const ScopedPhase&) = delete;
-
- private:
-  double& slot_;
-  std::chrono::steady_clock::time_point start_;
+  ScopedPhase(PhaseTimes& times, Phase p) : Stopwatch(times[static_cast<int>(p)]) {}
 };
 
 }  // namespace fsiv
