@@ -51,28 +51,58 @@ def good_until(f):
     return max(times) if times else np.inf
 
 
+# Line styles as well as colours: the two back-ends' curves often lie within a line's
+# width of each other, and a dashed line over a solid one shows both.
+STYLES = {"sls": "-", "zfm": "--"}
+
+
 def series_plot(runs, out):
-    names = [("max_velocity", "max |u|"), ("solid_volume_change", "solid volume change (V - V0)/V0"),
-             ("solid_max_velocity_inside", "max |u| inside the solid"), ("kinetic_energy", "kinetic energy"),
-             ("solid_elastic_energy", "elastic energy")]
-    fig, axes = plt.subplots(1, len(names), figsize=(4.2 * len(names), 3.6))
-    for ax, (key, label) in zip(axes, names):
+    # (series, title, y label, scale to plot); lengths, times and energies are in the scene's units
+    names = [("max_velocity", "max |u| in the domain", "velocity", 1.0),
+             ("solid_volume_change", "solid volume change", "(V - V0) / V0  [%]", 100.0),
+             ("solid_max_velocity_inside", "max |u| inside the solid", "velocity", 1.0),
+             ("kinetic_energy", "kinetic energy", "energy", 1.0),
+             ("solid_elastic_energy", "elastic energy", "energy", 1.0)]
+    fig, axes = plt.subplots(1, len(names), figsize=(3.4 * len(names), 3.2))
+    for ax, (key, title, ylabel, scale) in zip(axes, names):
         for backend, f in runs:
             s = f["series"]
             if key in s:
                 t = s["t"][:]
                 keep = t <= good_until(f)
-                ax.plot(t[keep], s[key][:][keep], label=backend, color=COLOURS.get(backend))
+                ax.plot(t[keep], scale * s[key][:][keep], label=backend, color=COLOURS.get(backend),
+                        linestyle=STYLES.get(backend, "-"))
         ax.set_xlabel("t")
-        ax.set_title(label, fontsize=10)
+        ax.set_ylabel(ylabel)
+        ax.set_title(title, fontsize=10)
         if key == "solid_max_velocity_inside":
             ax.set_yscale("log")
+        else:
+            ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 4))
         ax.grid(alpha=0.3)
         if ax.get_legend_handles_labels()[0]:
             ax.legend()
     fig.tight_layout()
-    fig.savefig(out, dpi=110)
+    fig.savefig(out, dpi=100)
     plt.close(fig)
+
+
+def distance_plot(times, out):
+    """The interface distance between the two runs over time, in grid spacings."""
+    t = [x["t"] for x in times if x.get("interface")]
+    if not t:
+        return False
+    fig, ax = plt.subplots(figsize=(5, 3.2))
+    ax.plot(t, [x["interface"]["hausdorff_dx"] for x in times if x.get("interface")], "o-", label="Hausdorff")
+    ax.plot(t, [x["interface"]["mean_dx"] for x in times if x.get("interface")], "s--", label="mean")
+    ax.set_xlabel("t")
+    ax.set_ylabel("distance between the interfaces / dx")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(out, dpi=100)
+    plt.close(fig)
+    return True
 
 
 def overlay_plot(runs, times, out):
@@ -85,14 +115,18 @@ def overlay_plot(runs, times, out):
                 continue
             xn, yn = grid_of(f)
             xc, yc = 0.5 * (xn[1:] + xn[:-1]), 0.5 * (yn[1:] + yn[:-1])
-            ax.contour(xc, yc, snap["solid_phi_s"][:], levels=[0.0], colors=COLOURS.get(backend), linewidths=1.2)
-            ax.plot([], [], color=COLOURS.get(backend), label=backend)
+            style = STYLES.get(backend, "-")
+            ax.contour(xc, yc, snap["solid_phi_s"][:], levels=[0.0], colors=COLOURS.get(backend), linewidths=1.2,
+                       linestyles="dashed" if style == "--" else "solid")
+            ax.plot([], [], color=COLOURS.get(backend), linestyle=style, label=backend)
             # the fluids' interfaces too (the droplet's drop and pool), dashed
             for name in snap:
                 if name.startswith("phi_"):
                     ax.contour(xc, yc, snap[name][:], levels=[0.0], colors=COLOURS.get(backend),
                                linewidths=0.8, linestyles="dashed")
         ax.set_aspect("equal")
+        ax.set_xlabel("x")
+        ax.set_ylabel("y")
         ax.set_title("t = %.4g" % t, fontsize=10)
         ax.legend(fontsize=8)
     fig.tight_layout()
@@ -132,9 +166,10 @@ def converge_plots(conv, out_h, out_cost):
 
 
 def main(folder, chosen):
-    parts = ["<html><head><meta charset='utf-8'><title>fsiv report</title>",
+    parts = ["<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'><title>fsiv report</title>",
              "<style>body{font-family:sans-serif;max-width:1400px}td,th{padding:2px 8px;text-align:right}"
-             "table{border-collapse:collapse}tr:nth-child(even){background:#f3f3f3}</style></head><body>",
+             "table{border-collapse:collapse}tr:nth-child(even){background:#f3f3f3}"
+             "img{max-width:100%;height:auto}</style></head><body>",
              "<h1>fsiv report: %s</h1>" % html.escape(folder)]
     cmp_path = os.path.join(folder, "compare.json")
     if os.path.exists(cmp_path):
@@ -171,7 +206,11 @@ def main(folder, chosen):
                 p = os.path.join(folder, os.path.basename(p))
             runs.append((c[key]["backend"], h5py.File(p, "r")))
         series_plot(runs, os.path.join(folder, "series.png"))
-        parts.append("<h2>Time series</h2><img src='series.png'>")
+        parts.append("<h2>Time series</h2><img src='series.png' alt='time series of both runs: max |u|, "
+                     "solid volume change, max |u| inside the solid, kinetic and elastic energy'>")
+        if distance_plot(c["times"], os.path.join(folder, "distance.png")):
+            parts.append("<h2>Interface distance</h2><img src='distance.png' alt='Hausdorff and mean distance "
+                         "between the two runs&#39; interfaces over time, in grid spacings'>")
         times = [t["t"] for t in c["times"]]
         if chosen:
             times = chosen
@@ -179,13 +218,15 @@ def main(folder, chosen):
             times = [times[int(round(k * (len(times) - 1) / 3))] for k in range(4)]
         if times:
             overlay_plot(runs, times, os.path.join(folder, "interfaces.png"))
-            parts.append("<h2>Interfaces (zero contour of the solid's signed distance)</h2><img src='interfaces.png'>")
+            parts.append("<h2>Interfaces (zero contour of the solid's signed distance)</h2><img src='interfaces.png' "
+                         "alt='the interfaces of both runs overlaid at %s'>" % ", ".join("t = %.4g" % t for t in times))
     conv_path = os.path.join(folder, "converge.json")
     if os.path.exists(conv_path):
         with open(conv_path) as fh:
             conv = json.load(fh)
         converge_plots(conv, os.path.join(folder, "error_h.png"), os.path.join(folder, "error_cost.png"))
-        parts.append("<h2>Convergence: %s</h2><pre>%s</pre><img src='error_h.png'> <img src='error_cost.png'>"
+        parts.append("<h2>Convergence: %s</h2><pre>%s</pre><img src='error_h.png' alt='error against the grid "
+                     "spacing'> <img src='error_cost.png' alt='error against the run time'>"
                      % (html.escape(conv.get("metric", "")), html.escape(conv.get("table", ""))))
     parts.append("</body></html>")
     with open(os.path.join(folder, "report.html"), "w") as fh:
