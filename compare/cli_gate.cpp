@@ -59,14 +59,11 @@ double run_metric(const std::string& metric, bool blew_up, const RunFacts& f) {
   throw std::logic_error("gate metric '" + metric + "' has no run value");
 }
 
-/// Single runs already made for this gate file: key (scene, back-end, overrides) -> (file, outcome).
-using RunCache = std::map<std::string, std::pair<std::string, RunOutcome>>;
-
 GateResult evaluate(const Gate& g, const std::string& dir, int jobs, RunCache& runs) {
   GateResult res;
   std::filesystem::create_directories(dir);
   if (!g.ladder.empty()) {
-    auto studies = run_ladders(g.scene, g.sets, {g.backend}, g.ladder, g.line, g.norm, g.time, dir, jobs);
+    auto studies = run_ladders(g.scene, g.sets, {g.backend}, g.ladder, g.line, g.norm, g.time, dir, jobs, &runs);
     const LadderStudy& s = studies.front();
     if (!s.failure.empty()) {
       res.message = s.failure;
@@ -99,10 +96,9 @@ GateResult evaluate(const Gate& g, const std::string& dir, int jobs, RunCache& r
     return res;
   }
   // Gates on the same scene, back-end and overrides share one run.
-  std::string key = g.scene + "|" + g.backend;
-  for (const std::string& s : g.sets) key += "|" + s;
-  auto done = runs.find(key);
   RunRequest req{g.scene, g.backend, dir + "/run.h5", g.sets};
+  const std::string key = run_key(req);
+  auto done = runs.find(key);
   RunOutcome o;
   if (done != runs.end()) {
     req.out = done->second.first;

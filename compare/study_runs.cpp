@@ -57,10 +57,16 @@ std::vector<RunOutcome> run_requests(const std::vector<RunRequest>& requests, in
   return out;
 }
 
+std::string run_key(const RunRequest& r) {
+  std::string key = r.scene + "|" + r.backend;
+  for (const std::string& s : r.sets) key += "|" + s;
+  return key;
+}
+
 std::vector<LadderStudy> run_ladders(const std::string& scene, const std::vector<std::string>& sets,
                                      const std::vector<std::string>& backends, const std::vector<int>& cells,
                                      const std::string& line, const std::string& norm, double time,
-                                     const std::string& dir, int jobs) {
+                                     const std::string& dir, int jobs, RunCache* cache) {
   Scene base = load_scene(scene, sets);
   std::vector<LadderLevel> levels = ladder_levels(base, cells);
   std::vector<RunRequest> requests;
@@ -72,7 +78,24 @@ std::vector<LadderStudy> run_ladders(const std::string& scene, const std::vector
       r.sets.push_back("output.interval=0");
       requests.push_back(r);
     }
-  std::vector<RunOutcome> outcomes = run_requests(requests, jobs);
+  std::vector<RunOutcome> outcomes(requests.size());
+  std::vector<RunRequest> missing;
+  std::vector<size_t> missing_at;
+  for (size_t k = 0; k < requests.size(); ++k) {
+    auto done = cache ? cache->find(run_key(requests[k])) : RunCache::iterator{};
+    if (cache && done != cache->end()) {
+      requests[k].out = done->second.first;
+      outcomes[k] = done->second.second;
+    } else {
+      missing.push_back(requests[k]);
+      missing_at.push_back(k);
+    }
+  }
+  std::vector<RunOutcome> made = run_requests(missing, jobs);
+  for (size_t m = 0; m < missing.size(); ++m) {
+    outcomes[missing_at[m]] = made[m];
+    if (cache) (*cache)[run_key(missing[m])] = {missing[m].out, made[m]};
+  }
   std::vector<LadderStudy> studies;
   for (size_t b = 0; b < backends.size(); ++b) {
     LadderStudy s;

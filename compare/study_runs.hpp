@@ -2,7 +2,9 @@
 /// \file study_runs.hpp
 /// The runs behind fsiv pair, converge and gate: each an `fsiv run` child process
 /// (process_pool.hpp) writing OUT.h5, its JSON summary OUT.run.json and its log OUT.log.
+#include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ladder.hpp"
@@ -29,6 +31,12 @@ std::string fsiv_executable();
 /// Runs the requests, `jobs` at a time. Throws std::runtime_error if a child cannot start.
 std::vector<RunOutcome> run_requests(const std::vector<RunRequest>& requests, int jobs);
 
+/// Runs one command has already made (fsiv gate: gates on the same runs share them):
+/// run_key(request) -> (its file, its outcome).
+using RunCache = std::map<std::string, std::pair<std::string, RunOutcome>>;
+/// What makes two requests the same run: scene, back-end and overrides, in order.
+std::string run_key(const RunRequest& request);
+
 /// One back-end's ladder: its runs' errors against its finest run, and the orders.
 struct LadderStudy {
   std::string backend;
@@ -40,10 +48,11 @@ struct LadderStudy {
 };
 
 /// Runs `levels` of `scene` for each back-end into DIR/BACKEND_N.h5 (all levels end at the
-/// scene's time.end, or `time` if > 0) and measures u along `line` in norm `norm`.
+/// scene's time.end, or `time` if > 0) and measures u along `line` in norm `norm`. With a
+/// cache, a level already run (the same ladder in another norm) is read, not run again.
 std::vector<LadderStudy> run_ladders(const std::string& scene, const std::vector<std::string>& sets,
                                      const std::vector<std::string>& backends, const std::vector<int>& cells,
                                      const std::string& line, const std::string& norm, double time,
-                                     const std::string& dir, int jobs);
+                                     const std::string& dir, int jobs, RunCache* cache = nullptr);
 
 }  // namespace fsiv

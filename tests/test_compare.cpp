@@ -217,6 +217,36 @@ TEST_CASE("fsiv gate: one passing and one failing gate exit 1 and the JUnit XML 
   CHECK(err.str().find("gate.tolerance") != std::string::npos);
 }
 
+TEST_CASE("fsiv gate: ladder gates in two norms share their runs, and read the orders a ladder of its own gives",
+          "[compare]") {
+  use_built_fsiv();
+  const std::string dir = test::scratch_dir("gate_ladders");
+  auto ladder_gate = [&](const std::string& name, const std::string& norm) {
+    return "[[gate]]\nname = \"" + name + "\"\nscene = \"" + test::scene_path("couette_elastic_layer") +
+           "\"\nbackend = \"sls\"\nset = [\"time.end=1\"]\nladder = [12, 24, 48]\nline = \"x=0.0625\"\nnorm = \"" +
+           norm + "\"\nmetric = \"order\"\nmin = 0.1\n";
+  };
+  auto values = [&](const std::string& file, const std::string& out) {
+    std::ostringstream text;
+    auto* old = std::cout.rdbuf(text.rdbuf());
+    const int rc = cli_main({"gate", file, "--out", out, "--json"});
+    std::cout.rdbuf(old);
+    REQUIRE(rc == exit_ok);
+    const nlohmann::json j = nlohmann::json::parse(text.str());
+    std::vector<double> v;
+    for (const auto& g : j["gates"]) v.push_back(g["value"].get<double>());
+    return v;
+  };
+  std::ofstream(dir + "/both.toml") << ladder_gate("l1", "l1") << ladder_gate("l2", "l2");
+  std::ofstream(dir + "/l2.toml") << ladder_gate("l2", "l2");
+  const std::vector<double> both = values(dir + "/both.toml", dir + "/both"), alone = values(dir + "/l2.toml", dir + "/alone");
+  REQUIRE(both.size() == 2);
+  CHECK(both[1] == alone.at(0));  // the same runs, read again
+  CHECK(both[0] != both[1]);
+  CHECK(std::filesystem::exists(dir + "/both/l1/sls_48.h5"));
+  CHECK_FALSE(std::filesystem::exists(dir + "/both/l2/sls_48.h5"));  // l2 read l1's runs
+}
+
 TEST_CASE("fsiv gate: divide_by and two-sided bounds, and gates on the same run share it", "[compare]") {
   use_built_fsiv();
   std::string dir = test::scratch_dir("gate_ratio");
