@@ -74,7 +74,7 @@ TEST_CASE("fsiv run stops on SIGTERM and SIGINT after its step, with the state r
   }
 }
 
-TEST_CASE("A second signal, or SIGKILL, ends fsiv run at once; the .partial file still opens") {
+TEST_CASE("A second signal, or SIGKILL, ends fsiv run at once, and the .partial file still opens") {
   for (bool twice : {true, false}) {
     const std::string dir = test::scratch_dir(twice ? "stop_twice" : "stop_kill"), out = dir + "/run.h5";
     pid_t pid = start_fsiv({"run", cavity_51(), "--set", "grid.nx=51", "--set", "grid.ny=51", "--solid", "zfm",
@@ -102,7 +102,7 @@ TEST_CASE("A second signal, or SIGKILL, ends fsiv run at once; the .partial file
   }
 }
 
-TEST_CASE("Two runs given one --out: the second is refused and the first's file stays whole; a dead writer's lock is "
+TEST_CASE("Two runs given one --out: the second is refused and the first's file stays whole, and a dead writer's lock is "
           "taken over") {
   const std::string dir = test::scratch_dir("stop_lock"), out = dir + "/run.h5";
   const std::vector<std::string> run{"run", cavity_51(), "--set", "grid.nx=51", "--set", "grid.ny=51", "--solid", "sls",
