@@ -17,7 +17,6 @@ namespace fsiv {
 
 const char* fsiv_version() { return FSIV_VERSION; }
 
-
 namespace {
 
 const std::vector<std::string>& series_names() {

@@ -32,11 +32,9 @@
 #include "xdmf_writer.hpp"
 
 namespace fsiv {
+
 /// This build's version (git describe at configure time), as the run files record it.
 const char* fsiv_version();
-}  // namespace fsiv
-
-namespace fsiv {
 
 class RunWriter {
  public:

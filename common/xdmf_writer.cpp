@@ -4,6 +4,7 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 namespace fsiv {
 
@@ -91,21 +92,15 @@ std::vector<XdmfSnapshot::Dataset> snapshot_datasets(const Hdf5Group& snapshot) 
   return out;
 }
 
-std::vector<std::string> write_xdmf(const std::string& h5_path, const Grid& grid,
-                                    const std::vector<XdmfSnapshot>& snapshots) {
+void write_xdmf(const std::string& h5_path, const Grid& grid, const std::vector<XdmfSnapshot>& snapshots) {
   const size_t dot = h5_path.rfind(".h5");
   const std::string stem = h5_path.substr(0, dot == std::string::npos ? h5_path.size() : dot);
   const std::string h5 = basename(h5_path);
-  std::vector<std::string> written{stem + ".xmf"};
-  write_then_rename(written.back(), fluid_file(h5, grid, snapshots));
+  write_then_rename(stem + ".xmf", fluid_file(h5, grid, snapshots));
   std::set<std::string> meshes;
   for (const XdmfSnapshot& s : snapshots)
     for (const SnapshotMesh& m : s.meshes) meshes.insert(m.name);
-  for (const std::string& mesh : meshes) {
-    written.push_back(stem + "_" + mesh + ".xmf");
-    write_then_rename(written.back(), mesh_file(h5, mesh, snapshots));
-  }
-  return written;
+  for (const std::string& mesh : meshes) write_then_rename(stem + "_" + mesh + ".xmf", mesh_file(h5, mesh, snapshots));
 }
 
 }  // namespace fsiv

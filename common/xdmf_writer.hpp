@@ -34,8 +34,7 @@ struct XdmfSnapshot {
 std::vector<XdmfSnapshot::Dataset> snapshot_datasets(const Hdf5Group& snapshot);
 
 /// Writes RUN.xmf beside `h5_path` (RUN.h5) and RUN_MESH.xmf for each mesh, each to a
-/// temporary name first; returns the paths written.
-std::vector<std::string> write_xdmf(const std::string& h5_path, const Grid& grid,
-                                    const std::vector<XdmfSnapshot>& snapshots);
+/// temporary name first.
+void write_xdmf(const std::string& h5_path, const Grid& grid, const std::vector<XdmfSnapshot>& snapshots);
 
 }  // namespace fsiv

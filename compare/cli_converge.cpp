@@ -67,11 +67,9 @@ int converge(const ConvergeArgs& a) {
     }
     const std::vector<std::string> known = built_solid_backends();
     for (const auto& b : split(a.backends))
-      if (std::find(known.begin(), known.end(), b) == known.end()) {
-        std::string list;
-        for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-        throw std::invalid_argument("--backends: '" + b + "' is not a solid back-end; built: " + list);
-      }
+      if (std::find(known.begin(), known.end(), b) == known.end())
+        throw std::invalid_argument("--backends: '" + b + "' is not a solid back-end; built: " +
+                                    built_solid_backend_list());
     Scene base = load_scene(a.scene, a.sets);
     for (const LadderLevel& l : ladder_levels(base, cells)) {  // every level's scene is valid before any run
       std::vector<std::string> sets = a.sets;

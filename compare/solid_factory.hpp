@@ -13,6 +13,8 @@ namespace fsiv {
 
 /// Back-ends this build can construct.
 std::vector<std::string> built_solid_backends();
+/// The same, comma-separated, for messages.
+std::string built_solid_backend_list();
 /// Throws SceneError (key solid.backend) for a back-end this build lacks.
 std::unique_ptr<SolidModel> make_solid(const Scene& scene);
 

@@ -529,17 +529,22 @@ void ZfmSolid::set_displacement(size_t k, const std::function<std::array<double,
   refresh(b);
 }
 
+namespace {
+/// The node fields `write` puts beside each mesh, as snapshot_meshes names them.
+constexpr std::array<const char*, 2> reference_names{"reference_X", "reference_Y"};
+constexpr std::array<const char*, 4> stress_names{"stress_xx", "stress_yy", "stress_xy", "stress_hoop"};
+}  // namespace
+
 std::vector<SnapshotMesh> ZfmSolid::snapshot_meshes() const {
+  std::vector<std::string> fields(reference_names.begin(), reference_names.end());
+  fields.insert(fields.end(), stress_names.begin(), stress_names.end());
   std::vector<SnapshotMesh> out;
-  for (const Body& b : bodies_)
-    out.push_back({"zfm_" + b.spec.name, b.mesh.nodes(), b.mesh.elements(),
-                   {"reference_X", "reference_Y", "stress_xx", "stress_yy", "stress_xy", "stress_hoop"}});
+  for (const Body& b : bodies_) out.push_back({"zfm_" + b.spec.name, b.mesh.nodes(), b.mesh.elements(), fields});
   return out;
 }
 
 void ZfmSolid::write(Hdf5Group& snapshot) const {
   const std::vector<hsize_t> dims{static_cast<hsize_t>(grid_.ny), static_cast<hsize_t>(grid_.nx)};
-  static const char* stress_names[4] = {"stress_xx", "stress_yy", "stress_xy", "stress_hoop"};
   for (const Body& b : bodies_) {
     const TriangleMesh& m = b.mesh;
     std::vector<double> x, X(m.nodes()), Y(m.nodes());
@@ -556,9 +561,9 @@ void ZfmSolid::write(Hdf5Group& snapshot) const {
     const std::string base = "zfm_" + b.spec.name + "_";
     snapshot.write(base + "nodes", x, {m.nodes(), 2});
     snapshot.write(base + "triangles", tri, {m.elements(), 3});
-    snapshot.write(base + "reference_X", X);
-    snapshot.write(base + "reference_Y", Y);
-    for (int c = 0; c < 4; ++c) snapshot.write(base + stress_names[c], stress[static_cast<size_t>(c)]);
+    snapshot.write(base + reference_names[0], X);
+    snapshot.write(base + reference_names[1], Y);
+    for (size_t c = 0; c < stress_names.size(); ++c) snapshot.write(base + stress_names[c], stress[c]);
     snapshot.write(base + "phi_s", b.phi_s.interior(), dims);
   }
 }
