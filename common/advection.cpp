@@ -2,10 +2,21 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "advection_kernels.hpp"
 
 namespace fsiv {
+
+void ExtrapolatedAdvection::subtract(const VelocityField& vel, VelocityField& accel) {
+  advection_.advective_term(vel, now_);
+  for (int j = 0; j < vel.u.nj(); ++j)
+    for (int i = 0; i < vel.u.ni(); ++i) accel.u(i, j) -= have_prev_ ? 1.5 * now_.u(i, j) - 0.5 * prev_.u(i, j) : now_.u(i, j);
+  for (int j = 0; j < vel.v.nj(); ++j)
+    for (int i = 0; i < vel.v.ni(); ++i) accel.v(i, j) -= have_prev_ ? 1.5 * now_.v(i, j) - 0.5 * prev_.v(i, j) : now_.v(i, j);
+  std::swap(now_, prev_);
+  have_prev_ = true;
+}
 
 void MusclAdvection::advective_term(const VelocityField& vel, VelocityField& n) const {
   const Grid& g = grid_;

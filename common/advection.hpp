@@ -38,6 +38,22 @@ class NoAdvection final : public MomentumAdvection {
   }
 };
 
+/// The advective term extrapolated to n+1/2 (Adams-Bashforth 2), subtracted from the
+/// step's acceleration: accel -= 3/2 N(u^n) - 1/2 N(u^{n-1}); the first step, with no
+/// N(u^{n-1}) yet, takes N(u^n). It holds the last step's N. With NoAdvection it
+/// subtracts zeros.
+class ExtrapolatedAdvection {
+ public:
+  ExtrapolatedAdvection(const Grid& grid, const MomentumAdvection& advection)
+      : advection_(advection), now_(grid), prev_(grid) {}
+  void subtract(const VelocityField& vel, VelocityField& accel);
+
+ private:
+  const MomentumAdvection& advection_;
+  VelocityField now_, prev_;
+  bool have_prev_ = false;
+};
+
 enum class SlopeLimiter { monotonized_central, none };
 
 class MusclAdvection final : public MomentumAdvection {

@@ -68,11 +68,13 @@ Simulation::Simulation(const Scene& scene, std::unique_ptr<SolidModel> solid)
       solid_(solid ? std::move(solid) : std::make_unique<NoSolid>()),
       advection_(make_advection(scene)),
       forces_(make_forces(scene)),
-      vel_(grid_), accel_(grid_), n_now_(grid_), n_prev_(grid_),
+      momentum_(grid_, *advection_),
+      vel_(grid_), accel_(grid_),
       p_(grid_), rho_(grid_), mu_(grid_),
+      viscous_(fluid_->uniform_viscosity() && ops_.laplacian_form_is_exact() ? ViscousForm::vector_laplacian
+                                                                           : ViscousForm::strain_rate,
+               ops_.layout().u_count()),
       t_(scene.t_start) {
-  viscous_form_ = fluid_->uniform_viscosity() && ops_.laplacian_form_is_exact() ? ViscousForm::vector_laplacian
-                                                                               : ViscousForm::strain_rate;
   if (prescribed()) {  // transport only: no flow to solve, no matrices to build
     set_prescribed_faces(t_);
     update_face_masses();  // for the kinetic energy
@@ -96,7 +98,7 @@ Simulation::Simulation(const Scene& scene, std::unique_ptr<SolidModel> solid)
   Vector F;
   ops_.layout().gather(accel_, F);
   project(F, 1.0, true, 0.0);
-  strain_offset_now_ = ops_.strain_offset(t_, viscous_form_);
+  strain_offset_now_ = ops_.strain_offset(t_, viscous_.form());
 }
 
 void Simulation::update_face_masses() {
@@ -116,11 +118,10 @@ void Simulation::update_face_masses() {
 void Simulation::update_properties() {
   update_face_masses();
   inv_rho_m_ = rho_m_.cwiseInverse();
-  weights_ = ops_.strain_weights(mu_, viscous_form_);
+  weights_ = ops_.strain_weights(mu_, viscous_.form());
   wall_term_.resize(0);
-  viscous_k_ = ops_.viscous_matrix_fast(weights_, viscous_form_);
+  viscous_.set_operator(ops_.viscous_matrix_fast(weights_, viscous_.form()));
   poisson_.set_matrix(ops_.projection_matrix_fast(inv_rho_m_));
-  matrix_dt_ = -1.0;  // the viscous matrix must be rebuilt
 }
 
 StableDtTerms Simulation::stable_dt_terms() const {
@@ -162,8 +163,8 @@ const Vector& Simulation::wall_term(double dt, double theta) {
   // S^T W ((1 - theta) b^n + theta b^{n+1}); recomputed only when the walls move in
   // time, W changed, or theta changed.
   if (bc_.time_dependent() || wall_term_.size() == 0 || theta != wall_theta_) {
-    Vector next = ops_.strain_offset(t_ + dt, viscous_form_);
-    const SparseMatrix& strain = ops_.strain(viscous_form_);
+    Vector next = ops_.strain_offset(t_ + dt, viscous_.form());
+    const SparseMatrix& strain = ops_.strain(viscous_.form());
     wall_term_ = strain.transpose() * weights_.cwiseProduct((1.0 - theta) * strain_offset_now_ + theta * next);
     strain_offset_now_ = std::move(next);
     wall_theta_ = theta;
@@ -280,58 +281,15 @@ StepRecord Simulation::step(double dt) {
   }
   if (advection_->present()) {
     ScopedPhase timer(rec.phase_s, Phase::advection);
-    {
-      advection_->advective_term(vel_, n_now_);
-      for (int j = 0; j < vel_.u.nj(); ++j)
-        for (int i = 0; i < vel_.u.ni(); ++i) {
-          double n = have_n_prev_ ? 1.5 * n_now_.u(i, j) - 0.5 * n_prev_.u(i, j) : n_now_.u(i, j);
-          accel_.u(i, j) -= n;
-        }
-      for (int j = 0; j < vel_.v.nj(); ++j)
-        for (int i = 0; i < vel_.v.ni(); ++i) {
-          double n = have_n_prev_ ? 1.5 * n_now_.v(i, j) - 0.5 * n_prev_.v(i, j) : n_now_.v(i, j);
-          accel_.v(i, j) -= n;
-        }
-      std::swap(n_now_, n_prev_);
-      have_n_prev_ = true;
-    }
+    momentum_.subtract(vel_, accel_);
   }
+  // Crank-Nicolson (theta = 1/2), after `startup_steps` backward-Euler steps (theta = 1).
+  const double theta = steps_ < startup_steps || scene_.viscous_scheme == "backward_euler" ? 1.0 : 0.5;
   Vector U_old, U;
-  double theta = 0.5;
   {
     ScopedPhase timer(rec.phase_s, Phase::viscous);
     layout.gather(vel_, U_old);
-    Vector F;
-    layout.gather(accel_, F);
-    // Crank-Nicolson (theta = 1/2), after `startup_steps` backward-Euler steps (theta = 1).
-    theta = steps_ < startup_steps || scene_.viscous_scheme == "backward_euler" ? 1.0 : 0.5;
-    Vector rhs = rho_m_.cwiseProduct(U_old / dt + F) - (1.0 - theta) * (viscous_k_ * U_old) - wall_term(dt, theta);
-    Vector p_now(grid_.cell_count());
-    for (int j = 0; j < grid_.ny; ++j)
-      for (int i = 0; i < grid_.nx; ++i) p_now[j * grid_.nx + i] = p_(i, j);
-    rhs += ops_.divergence().transpose() * p_now;  // -M G p^{n-1/2}
-    const int nu = layout.u_count(), nv = layout.size() - nu;
-    if (dt != matrix_dt_ || theta != matrix_theta_) {
-      SparseMatrix a = theta * viscous_k_;
-      a.diagonal() += rho_m_ / dt;
-      if (viscous_form_ == ViscousForm::strain_rate) {
-        viscous_.set_matrix(std::move(a));
-      } else {
-        viscous_.set_matrix(a.block(0, 0, nu, nu));
-        viscous_v_.set_matrix(a.block(nu, nu, nv, nv));
-      }
-      matrix_dt_ = dt;
-      matrix_theta_ = theta;
-    }
-    U = U_old;
-    if (viscous_form_ == ViscousForm::strain_rate) {
-      rec.viscous_iterations = viscous_.solve(rhs, U).iterations;
-    } else {
-      Vector uu = U.head(nu), vv = U.tail(nv);
-      rec.viscous_iterations = viscous_.solve(rhs.head(nu), uu).iterations;
-      rec.viscous_iterations += viscous_v_.solve(rhs.tail(nv), vv).iterations;
-      U << uu, vv;
-    }
+    U = predict_velocity(U_old, dt, theta, rec.viscous_iterations);
   }
   {
     ScopedPhase timer(rec.phase_s, Phase::projection);
@@ -352,6 +310,21 @@ StepRecord Simulation::step(double dt) {
     if (solid_->present()) rec.solid = solid_record(solid_->diagnostics(false));
   }
   return rec;
+}
+
+Vector Simulation::predict_velocity(const Vector& U_old, double dt, double theta, int& iterations) {
+  const VelocityLayout& layout = ops_.layout();
+  Vector F;
+  layout.gather(accel_, F);
+  Vector rhs = rho_m_.cwiseProduct(U_old / dt + F) - (1.0 - theta) * (viscous_.viscous_operator() * U_old) -
+               wall_term(dt, theta);
+  Vector p_now(grid_.cell_count());
+  for (int j = 0; j < grid_.ny; ++j)
+    for (int i = 0; i < grid_.nx; ++i) p_now[j * grid_.nx + i] = p_(i, j);
+  rhs += ops_.divergence().transpose() * p_now;  // -M G p^{n-1/2}
+  Vector U = U_old;
+  iterations = viscous_.solve(rho_m_, dt, theta, rhs, U);
+  return U;
 }
 
 double Simulation::kinetic_energy() const {

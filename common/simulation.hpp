@@ -36,6 +36,7 @@
 #include "phase_timer.hpp"
 #include "solid_model.hpp"
 #include "spd_solver.hpp"
+#include "viscous_solve.hpp"
 
 namespace fsiv {
 
@@ -110,10 +111,8 @@ class Simulation {
   double time() const { return t_; }
   long steps() const { return steps_; }
   double kinetic_energy() const;
-  int factorizations() const {
-    return viscous_.factorizations() + viscous_v_.factorizations() + poisson_.factorizations();
-  }
-  ViscousForm viscous_form() const { return viscous_form_; }
+  int factorizations() const { return viscous_.factorizations() + poisson_.factorizations(); }
+  ViscousForm viscous_form() const { return viscous_.form(); }
 
 
  private:
@@ -125,6 +124,8 @@ class Simulation {
   /// Zeroes `accel` and adds each present force, timing it into `times` when given.
   void compute_forces(double t, VelocityField& accel, PhaseTimes* times = nullptr) const;
   void project(Vector& U, double dt, bool update_pressure, double rotational);
+  /// The viscous phase: the predictor u* from u^n, the forces F and p^{n-1/2} (eq. 24).
+  Vector predict_velocity(const Vector& U_old, double dt, double theta, int& iterations);
   const Vector& wall_term(double dt, double theta);
 
   Scene scene_;
@@ -136,16 +137,14 @@ class Simulation {
   std::unique_ptr<MomentumAdvection> advection_;
   BodyForces forces_;
 
-  VelocityField vel_, accel_, n_now_, n_prev_;
-  bool have_n_prev_ = false;
+  ExtrapolatedAdvection momentum_;
+  VelocityField vel_, accel_;
   CellField p_, rho_, mu_;
   std::vector<CellField> prescribed_cells_;  ///< a steady prescribed velocity at the cells
   Vector rho_m_, inv_rho_m_, weights_, strain_offset_now_, wall_term_;
-  ViscousForm viscous_form_;
-  SparseMatrix viscous_k_;
-  /// Coupled form: viscous_ solves all of U. Split form: viscous_ the u block, viscous_v_ the v block.
-  SpdSolver viscous_{"viscous solve"}, viscous_v_{"viscous solve (v)"}, poisson_{"pressure Poisson"};
-  double matrix_dt_ = -1.0, matrix_theta_ = -1.0, wall_theta_ = -1.0, dt_current_ = -1.0;
+  ViscousSolve viscous_;
+  SpdSolver poisson_{"pressure Poisson"};
+  double wall_theta_ = -1.0, dt_current_ = -1.0;
   double t_ = 0.0;
   long steps_ = 0;
   mutable std::optional<std::pair<long, StableDtTerms>> dt_terms_;  ///< (steps_, terms) of the current step
