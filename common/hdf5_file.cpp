@@ -156,6 +156,17 @@ void Hdf5Group::set_attribute(const std::string& name, double value) {
     fail("cannot write attribute " + name, path_);
 }
 
+void Hdf5Group::set_dataset_attribute(const std::string& dataset, const std::string& name, const std::string& value) {
+  Handle type{H5Tcopy(H5T_C_S1), H5Tclose};
+  H5Tset_size(type.id, value.empty() ? 1 : value.size());
+  Handle space{H5Screate(H5S_SCALAR), H5Sclose};
+  Handle attr{H5Acreate_by_name(id_, dataset.c_str(), name.c_str(), type.id, space.id, H5P_DEFAULT, H5P_DEFAULT,
+                                H5P_DEFAULT),
+              H5Aclose};
+  if (attr.id < 0 || H5Awrite(attr.id, type.id, value.empty() ? "" : value.data()) < 0)
+    fail("cannot write attribute " + name + " of " + dataset, path_);
+}
+
 bool Hdf5Group::has_attribute(const std::string& name) const { return H5Aexists(id_, name.c_str()) > 0; }
 
 std::string Hdf5Group::string_attribute(const std::string& name) const {

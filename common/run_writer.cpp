@@ -55,10 +55,10 @@ RunWriter::Lock::Lock(const std::string& run) : path_(run + ".lock") {
 RunWriter::Lock::~Lock() { std::remove(path_.c_str()); }
 
 RunWriter::RunWriter(const std::string& path, const Simulation& sim)
-    : lock_(path), path_(path), partial_(path + ".partial"), grid_(sim.grid()), names_(series_names()) {
+    : lock_(path), path_(path), partial_(path + ".partial"), grid_(sim.grid()), names_(series_names()),
+      solid_present_(sim.solid().present()) {
   for (const auto& region : sim.fluid().region_names()) names_.push_back("volume_" + region);
-  if (sim.solid().present())
-  {
+  if (solid_present_) {
     names_.insert(names_.end(), solid_column_names().begin(), solid_column_names().end());
     for (const auto& n : sim.solid().extra_diagnostic_names()) names_.push_back("solid_" + n);
   }
@@ -151,6 +151,8 @@ void RunWriter::finish(const std::string& status, const std::string& reason, lon
   Hdf5Group& root = file_->root();
   Hdf5Group series = root.create_group("series");
   for (size_t k = 0; k < series_.size(); ++k) series.write(names_[k], series_[k]);
+  if (solid_present_)
+    for (const SolidFigure& f : solid_figures()) series.set_dataset_attribute(f.series, "unit", f.unit);
   root.set_attribute("status", status);
   root.set_attribute("stop_reason", reason);
   root.set_attribute("steps", static_cast<double>(steps));

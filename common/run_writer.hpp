@@ -76,6 +76,7 @@ class RunWriter {
   Grid grid_;
   std::vector<XdmfSnapshot> snapshots_;
   std::vector<std::string> names_;
+  bool solid_present_ = false;  ///< the solid figures are among the series (with their units)
   std::vector<std::vector<double>> series_;
   bool finished_ = false;
 };

@@ -40,19 +40,7 @@
 
 namespace fsiv {
 
-/// The columns of StepRecord::solid, in order, before the back-end's extra figures.
-enum class SolidColumn : size_t {
-  volume,
-  volume_change,
-  volume_change_det,
-  max_velocity_inside,
-  max_stress,
-  elastic_energy,
-  max_displacement,
-  max_stretch,
-  count
-};
-/// Their time-series names ("solid_volume", ...), in the same order.
+/// The series names of solid_figures(), in order ("solid_volume", ...).
 const std::vector<std::string>& solid_column_names();
 
 struct StepRecord {

@@ -54,8 +54,33 @@ struct SolidDiagnostics {
   std::vector<double> extra;
 };
 
-/// A triangle mesh a back-end writes into each snapshot, for the XDMF sidecar (ParaView):
-/// datasets NAME_nodes [nodes][2] (double) and NAME_triangles [triangles][3] (int).
+/// The figures every back-end reports, in their order as series columns (StepRecord::solid).
+enum class SolidColumn : size_t {
+  volume,
+  volume_change,
+  volume_change_det,
+  max_velocity_inside,
+  max_stress,
+  elastic_energy,
+  max_displacement,
+  max_stretch,
+  count
+};
+
+/// One of them: its time series in the run file, where SolidDiagnostics holds it, and its
+/// unit in the scene's units (L length, T time, and the scene's density units for M).
+struct SolidFigure {
+  SolidColumn column;
+  const char* series;
+  double SolidDiagnostics::*member;
+  const char* unit;
+};
+/// The table, in SolidColumn order: the one list from which the series names, a step's
+/// record and the comparison's reads are made.
+const std::vector<SolidFigure>& solid_figures();
+/// The series name of one figure ("solid_volume_change", ...).
+inline const char* solid_series(SolidColumn c) { return solid_figures().at(static_cast<size_t>(c)).series; }
+
 /// A mesh a back-end writes into each snapshot: NAME_nodes (nodes x 2), NAME_triangles
 /// (triangles x 3), and scalar node fields NAME_FIELD (one value a node), which the XDMF
 /// sidecar shows (ParaView's Xdmf3 readers skip a column cut from a wider dataset).

@@ -6,6 +6,7 @@
 
 #include "phase_timer.hpp"
 #include "run_file.hpp"
+#include "solid_model.hpp"
 
 namespace fsiv {
 namespace {
@@ -48,20 +49,20 @@ RunFacts read_run_facts(const std::string& path) {
   f.steps = file.root().double_attribute("steps");
   f.wall_s = file.root().double_attribute("wall_s");
   f.t_final = file.root().double_attribute("t_final");
-  if (r.has_series("solid_volume_change")) {
-    for (double v : r.series("solid_volume_change")) f.volume_change_max = std::max(f.volume_change_max, std::fabs(v));
-    f.volume_change_final = last_or_zero(r, "solid_volume_change");
-    f.volume_change_det_final = last_or_zero(r, "solid_volume_change_det");
-    f.max_velocity_inside_final = last_or_zero(r, "solid_max_velocity_inside");
-    f.elastic_energy_final = last_or_zero(r, "solid_elastic_energy");
+  if (r.has_series(solid_series(SolidColumn::volume_change))) {
+    for (double v : r.series(solid_series(SolidColumn::volume_change))) f.volume_change_max = std::max(f.volume_change_max, std::fabs(v));
+    f.volume_change_final = last_or_zero(r, solid_series(SolidColumn::volume_change));
+    f.volume_change_det_final = last_or_zero(r, solid_series(SolidColumn::volume_change_det));
+    f.max_velocity_inside_final = last_or_zero(r, solid_series(SolidColumn::max_velocity_inside));
+    f.elastic_energy_final = last_or_zero(r, solid_series(SolidColumn::elastic_energy));
   }
   f.kinetic_energy_final = last_or_zero(r, "kinetic_energy");
   f.max_velocity = max_or_zero(r, "max_velocity");
-  f.max_stress = max_or_zero(r, "solid_max_stress");
-  f.max_displacement = max_or_zero(r, "solid_max_displacement");
-  f.displacement_final = last_or_zero(r, "solid_max_displacement");
+  f.max_stress = max_or_zero(r, solid_series(SolidColumn::max_stress));
+  f.max_displacement = max_or_zero(r, solid_series(SolidColumn::max_displacement));
+  f.displacement_final = last_or_zero(r, solid_series(SolidColumn::max_displacement));
   f.remeshes = last_or_zero(r, "solid_remeshes");
-  f.max_stretch = max_or_zero(r, "solid_max_stretch");
+  f.max_stretch = max_or_zero(r, solid_series(SolidColumn::max_stretch));
   if (r.has_series("dt_stable")) {
     auto dt = r.series("dt"), bound = r.series("dt_stable");
     for (size_t k = 0; k < dt.size() && k < bound.size(); ++k)

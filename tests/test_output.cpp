@@ -10,6 +10,8 @@
 #include <sstream>
 
 #include "catch.hpp"
+#include "hdf5_file.hpp"
+#include "solid_model.hpp"
 #include "cli.hpp"
 #include "run_driver.hpp"
 #include "run_file.hpp"
@@ -160,6 +162,34 @@ TEST_CASE("The XDMF sidecars show every cell field, and ZFM's mesh in a file of 
       CHECK(mesh_items == 2 * (2 + 6));  // triangles, nodes; six node fields
       CHECK(mesh_names == std::set<std::string>{"reference_X", "reference_Y", "stress_xx", "stress_yy", "stress_xy",
                                                 "stress_hoop"});
+    }
+  }
+}
+
+TEST_CASE("Each back-end's run file holds the solid figures of one table, each series with its unit", "[output]") {
+  for (const std::string backend : {"sls", "zfm"}) {
+    INFO(backend);
+    const std::string out = test::scratch_dir("figures_" + backend) + "/wall.h5";
+    int code = -1;
+    capture_stdout({"run", test::scene_path("cavity_elastic_wall"), "--set", "grid.nx=24", "--set", "grid.ny=24",
+                    "--set", "time.max_steps=3", "--solid", backend, "--out", out, "--quiet"},
+                   code);
+    REQUIRE(code == exit_ok);
+    Hdf5File file(out, Hdf5File::Mode::read);
+    Hdf5Group series = file.root().open_group("series");
+    REQUIRE(solid_figures().size() == static_cast<size_t>(SolidColumn::count));
+    for (const SolidFigure& f : solid_figures()) {
+      INFO(f.series);
+      REQUIRE(series.has(f.series));
+      CHECK(series.read(f.series).size() == 3);
+      hid_t attr = H5Aopen_by_name(series.id(), f.series, "unit", H5P_DEFAULT, H5P_DEFAULT);
+      REQUIRE(attr >= 0);
+      hid_t type = H5Aget_type(attr);
+      std::string unit(H5Tget_size(type), '\0');
+      H5Aread(attr, type, unit.data());
+      H5Tclose(type);
+      H5Aclose(attr);
+      CHECK(unit == f.unit);
     }
   }
 }
