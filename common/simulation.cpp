@@ -152,7 +152,7 @@ StableDtTerms Simulation::stable_dt_terms() const {
   // the current step are computed once, though next_dt, the run loop and step all ask.
   if (dt_terms_ && dt_terms_->first == steps_) return dt_terms_->second;
   const double inf = std::numeric_limits<double>::infinity();
-  StableDtTerms terms{inf, inf, fluid_->max_stable_dt(), inf, solid_->max_stable_dt()};
+  StableDtTerms terms{inf, inf, fluid_->max_stable_dt(), inf, solid_->max_stable_dt(rho_)};
   terms.advection = advection_->max_stable_dt(vel_, bc_.max_wall_speed(t_));
   if (fluid_->has_interfaces()) {
     double umax = std::max(vel_.u.max_abs(), vel_.v.max_abs());

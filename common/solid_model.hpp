@@ -96,8 +96,9 @@ class SolidModel {
   /// "none", "sls" or "zfm".
   virtual std::string name() const = 0;
   virtual bool present() const = 0;
-  /// Elastic-wave term of eq. (29), (dx / 3) sqrt(rho_s / mu_s); +inf when absent.
-  virtual double max_stable_dt() const = 0;
+  /// Elastic-wave term of eq. (29), (dx / 3) sqrt(rho_s / mu_s), rho_s the lightest of
+  /// `density` (the fluid's, at the cell centres now) under the coupling force; +inf when absent.
+  virtual double max_stable_dt(const CellField& density) const = 0;
   /// Signed distance of the solid on the cell centres (negative inside).
   virtual void signed_distance(CellField& phi_s) const = 0;
   /// Adds chi B + F_sf (an acceleration) to `accel` on every velocity face.
@@ -119,7 +120,7 @@ class NoSolid final : public SolidModel {
  public:
   std::string name() const override { return "none"; }
   bool present() const override { return false; }
-  double max_stable_dt() const override { return std::numeric_limits<double>::infinity(); }
+  double max_stable_dt(const CellField&) const override { return std::numeric_limits<double>::infinity(); }
   void signed_distance(CellField& phi_s) const override { phi_s.fill(std::numeric_limits<double>::max()); }
   void add_coupling_force(const FluidState&, VelocityField&) const override {}
   void advance(const FluidState&, double) override {}

@@ -42,7 +42,7 @@ SlsSolid::SlsSolid(const Scene& scene)
   if (split_coupling_ && grid_.axisymmetric())
     throw SceneError(scene.file, 0, "solid.coupling", "the split form is planar only; use \"conservative\"");
   for (const SolidBodySpec& spec : scene.solid_bodies) {
-    Body b{spec, CellField(grid_), CellField(grid_), CellField(grid_), {}, 0, 0, 0, 0, 0, 1.0, {}, CellStress(grid_)};
+    Body b{spec, CellField(grid_), CellField(grid_), CellField(grid_), {}, 0, 0, 0, 0, 0, {}, CellStress(grid_)};
     b.fine_nx = grid_.nx * spec.reference_refinement;
     b.fine_ny = grid_.ny * spec.reference_refinement;
     b.fine_dx = grid_.dx / spec.reference_refinement;
@@ -62,7 +62,6 @@ SlsSolid::SlsSolid(const Scene& scene)
       }
     update_signed_distance(b);
     b.volume0 = tools_.enclosed_volume(b.phi_s, eps_);
-    b.rho_seen = spec.density;
     bodies_.push_back(std::move(b));
     refresh_stress(bodies_.size() - 1);
   }
@@ -139,10 +138,12 @@ double SlsSolid::core_depth(const Body& b) const {
   return std::min(eps_, -0.5 * deepest);
 }
 
-double SlsSolid::max_stable_dt() const {
+double SlsSolid::max_stable_dt(const CellField& density) const {
   double dt = std::numeric_limits<double>::infinity();
-  for (size_t k = 0; k < bodies_.size(); ++k)
-    dt = std::min(dt, elastic_dt(grid_.min_spacing(), bodies_[k].rho_seen, bodies_[k].spec.shear_modulus));
+  for (const Body& b : bodies_) {
+    const double rho = min_density_in_solid(grid_, b.phi_s, eps_, density, b.spec.density);
+    dt = std::min(dt, elastic_dt(grid_.min_spacing(), rho, b.spec.shear_modulus));
+  }
   return dt;
 }
 
@@ -314,7 +315,6 @@ void SlsSolid::add_coupling_force(const FluidState& state, VelocityField& accel)
   for (size_t k = 0; k < bodies_.size(); ++k) {
     const Body& b = bodies_[k];
     add_coupling(grid_, bc_, b.sigma, b.phi_s, eps_, state.density, split_coupling_, accel);
-    b.rho_seen = min_density_in_solid(grid_, b.phi_s, eps_, state.density, b.spec.density);
   }
 }
 

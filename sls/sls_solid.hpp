@@ -141,7 +141,7 @@ class SlsSolid final : public SolidModel {
   explicit SlsSolid(const Scene& scene);
   std::string name() const override { return "sls"; }
   bool present() const override { return true; }
-  double max_stable_dt() const override;
+  double max_stable_dt(const CellField& density) const override;
   void signed_distance(CellField& phi_s) const override;
   void add_coupling_force(const FluidState& state, VelocityField& accel) const override;
   void advance(const FluidState& state, double dt) override;
@@ -162,9 +162,6 @@ class SlsSolid final : public SolidModel {
     int fine_nx = 0, fine_ny = 0;
     double fine_dx = 0, fine_dy = 0;
     double volume0 = 0;
-    /// the smallest density under the coupling force at the last add_coupling_force
-    /// (min_density_in_solid), for the elastic term of eq. (29) (elastic_dt)
-    mutable double rho_seen = 1.0;
     DivergenceFreeBand fit;  ///< the map's divergence-free velocity outside, its factor kept
     /// The stress of the current map, computed once a state (refresh_stress): the
     /// diagnostics of a step and the coupling of the next one read the same state.

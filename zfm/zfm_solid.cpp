@@ -36,7 +36,7 @@ ZfmSolid::ZfmSolid(const Scene& scene)
     throw SceneError(scene.file, 0, "solid.coupling",
                      "the split form takes the stress; solid.transfer = \"spread\" carries nodal forces instead");
   for (const SolidBodySpec& spec : scene.solid_bodies) {
-    Body b{spec, {}, {}, {}, VolumeCorrector(0.02 * h_, VolumeMeasure::nodal), {}, 0, 0, CellField(grid_), CellStress(grid_), {}, {}, {}, 0, 0, 0, 0, 1.0, {}, {}};
+    Body b{spec, {}, {}, {}, VolumeCorrector(0.02 * h_, VolumeMeasure::nodal), {}, 0, 0, CellField(grid_), CellStress(grid_), {}, {}, {}, 0, 0, 0, 0, {}, {}};
     try {
       b.mesh = mesh_region(*spec.region, grid_, h_, settings_.min_angle);
     } catch (const std::runtime_error& e) {
@@ -45,15 +45,16 @@ ZfmSolid::ZfmSolid(const Scene& scene)
     set_topology(b);
     refresh(b);
     b.volume0 = body_volume(b);
-    b.rho_seen = spec.density;
     bodies_.push_back(std::move(b));
   }
 }
 
-double ZfmSolid::max_stable_dt() const {
+double ZfmSolid::max_stable_dt(const CellField& density) const {
   double dt = std::numeric_limits<double>::infinity();
-  for (size_t k = 0; k < bodies_.size(); ++k)
-    dt = std::min(dt, elastic_dt(grid_.min_spacing(), bodies_[k].rho_seen, bodies_[k].spec.shear_modulus));
+  for (const Body& b : bodies_) {
+    const double rho = min_density_in_solid(grid_, b.phi_s, eps_, density, b.spec.density);
+    dt = std::min(dt, elastic_dt(grid_.min_spacing(), rho, b.spec.shear_modulus));
+  }
   return dt;
 }
 
@@ -260,7 +261,6 @@ void ZfmSolid::add_coupling_force(const FluidState& state, VelocityField& accel)
                           held_coordinates(b.mesh), state.density, accel);
     else
       add_coupling(grid_, bc_, b.cell_stress, b.phi_s, eps_, state.density, split_coupling_, accel);
-    b.rho_seen = min_density_in_solid(grid_, b.phi_s, eps_, state.density, b.spec.density);
   }
 }
 

@@ -137,7 +137,7 @@ class ZfmSolid final : public SolidModel {
   explicit ZfmSolid(const Scene& scene);
   std::string name() const override { return "zfm"; }
   bool present() const override { return true; }
-  double max_stable_dt() const override;
+  double max_stable_dt(const CellField& density) const override;
   void signed_distance(CellField& phi_s) const override;
   void add_coupling_force(const FluidState& state, VelocityField& accel) const override;
   void advance(const FluidState& state, double dt) override;
@@ -173,9 +173,6 @@ class ZfmSolid final : public SolidModel {
     double last_correction = 0, last_volume_error = 0;
     int remeshes = 0;
     int reference_smoothed = 0;  ///< node moves of smooth_folded_reference, summed
-    /// the smallest density under the coupling force at the last add_coupling_force
-    /// (min_density_in_solid), for the elastic term of eq. (29) (elastic_dt)
-    mutable double rho_seen = 1.0;
     DivergenceFreeBand fit;  ///< the nodes' divergence-free velocity outside, its factor kept
     std::optional<PatchRecovery> zz;  ///< the ZZ weights, their storage kept between steps
   };
