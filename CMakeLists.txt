@@ -61,6 +61,7 @@ if(GIT_FOUND)
 endif()
 set(FSIV_VERSION_STRING "${PROJECT_VERSION}+${FSIV_GIT_VERSION}")
 
+include(GNUInstallDirs)
 add_subdirectory(common)
 add_subdirectory(sls)
 add_subdirectory(zfm)
@@ -69,3 +70,51 @@ add_subdirectory(compare)
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
+
+# The CMake package for downstream code: find_package(fsiv) gives fsiv::common (the fluid
+# solver, scenes, run files), fsiv::sls, fsiv::zfm (the two back-ends) and fsiv::metrics
+# (the comparison metrics), with their headers under include/fsiv.
+set_target_properties(fsiv_common PROPERTIES EXPORT_NAME common)
+set_target_properties(fsiv_sls PROPERTIES EXPORT_NAME sls)
+set_target_properties(fsiv_zfm PROPERTIES EXPORT_NAME zfm)
+set_target_properties(fsiv_metrics PROPERTIES EXPORT_NAME metrics)
+install(TARGETS fsiv_common fsiv_sls fsiv_zfm fsiv_metrics EXPORT fsivTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+foreach(dir common sls zfm)
+  file(GLOB headers ${PROJECT_SOURCE_DIR}/${dir}/*.hpp)
+  install(FILES ${headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/fsiv)
+endforeach()
+install(FILES compare/metrics.hpp compare/gate_file.hpp compare/ladder.hpp compare/run_comparison.hpp
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/fsiv)
+set(FSIV_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/fsiv)
+install(EXPORT fsivTargets NAMESPACE fsiv:: DESTINATION ${FSIV_CMAKE_DIR})
+include(CMakePackageConfigHelpers)
+# The config finds what the static libraries link (CGAL for ZFM's meshing, and the
+# private fmt and toml++ too) and rebuilds the SuiteSparse target defined above.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/fsivConfig.cmake.in [=[
+@PACKAGE_INIT@
+include(CMakeFindDependencyMacro)
+find_dependency(Eigen3 3.4 NO_MODULE)
+find_dependency(HDF5 COMPONENTS C)
+find_dependency(tomlplusplus 3)
+find_dependency(fmt)
+find_dependency(muparser)
+find_dependency(OpenMP COMPONENTS CXX)
+find_dependency(CGAL)
+if(NOT TARGET SuiteSparse::SuiteSparse)
+  find_path(SUITESPARSE_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+  add_library(SuiteSparse::SuiteSparse INTERFACE IMPORTED)
+  target_include_directories(SuiteSparse::SuiteSparse INTERFACE ${SUITESPARSE_INCLUDE_DIR})
+  foreach(lib cholmod amd colamd camd ccolamd suitesparseconfig)
+    find_library(SUITESPARSE_${lib}_LIBRARY NAMES ${lib} REQUIRED)
+    target_link_libraries(SuiteSparse::SuiteSparse INTERFACE ${SUITESPARSE_${lib}_LIBRARY})
+  endforeach()
+endif()
+include(${CMAKE_CURRENT_LIST_DIR}/fsivTargets.cmake)
+check_required_components(fsiv)
+]=])
+configure_package_config_file(${CMAKE_CURRENT_BINARY_DIR}/fsivConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/fsivConfig.cmake
+                              INSTALL_DESTINATION ${FSIV_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/fsivConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/fsivConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/fsivConfigVersion.cmake
+        DESTINATION ${FSIV_CMAKE_DIR})

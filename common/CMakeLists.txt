@@ -4,7 +4,8 @@ add_library(fsiv_common
   contour.cpp divergence_free_band.cpp hdf5_file.cpp level_set.cpp line_sample.cpp operators.cpp parallel.cpp reference_profile.cpp
   run_driver.cpp shape.cpp stop_request.cpp xdmf_writer.cpp
   run_file.cpp run_writer.cpp scene.cpp simulation.cpp solid_coupling.cpp spd_solver.cpp viscous_solve.cpp weighted_gram.cpp)
-target_include_directories(fsiv_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(fsiv_common PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+                                         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/fsiv>)
 target_link_libraries(fsiv_common
   PUBLIC Eigen3::Eigen SuiteSparse::SuiteSparse HDF5::HDF5 muparser::muparser OpenMP::OpenMP_CXX
   PRIVATE tomlplusplus::tomlplusplus fmt::fmt)

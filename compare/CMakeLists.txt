@@ -1,6 +1,7 @@
 # compare: the metrics library (on plain data and run files) and the fsiv command line.
 add_library(fsiv_metrics gate_file.cpp ladder.cpp metrics.cpp run_comparison.cpp)
-target_include_directories(fsiv_metrics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(fsiv_metrics PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/fsiv>)
 target_link_libraries(fsiv_metrics PUBLIC fsiv_common PRIVATE fmt::fmt tomlplusplus::tomlplusplus)
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)  # report.py: matplotlib, h5py

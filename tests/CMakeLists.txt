@@ -67,3 +67,11 @@ if(FSIV_BUILD_BENCHMARKS)
   add_executable(bench_level_set bench_level_set.cpp)
   target_link_libraries(bench_level_set PRIVATE fsiv_common benchmark::benchmark)
 endif()
+
+# The installed CMake package, used by a downstream project (tests/downstream).
+add_test(NAME "install: find_package(fsiv) builds a downstream project that steps a scene as fsiv run does"
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/scratch_install -DFSIV=$<TARGET_FILE:fsiv>
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/downstream/test_install.cmake)
+set_tests_properties("install: find_package(fsiv) builds a downstream project that steps a scene as fsiv run does"
+                     PROPERTIES LABELS install)
