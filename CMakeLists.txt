@@ -41,14 +41,7 @@ if(BUILD_TESTING)
   endif()
 endif()
 
-# SuiteSparse 5.12 ships no CMake config and no .pc file.
-find_path(SUITESPARSE_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
-add_library(SuiteSparse::SuiteSparse INTERFACE IMPORTED)
-target_include_directories(SuiteSparse::SuiteSparse INTERFACE ${SUITESPARSE_INCLUDE_DIR})
-foreach(lib cholmod amd colamd camd ccolamd suitesparseconfig)
-  find_library(SUITESPARSE_${lib}_LIBRARY NAMES ${lib} REQUIRED)
-  target_link_libraries(SuiteSparse::SuiteSparse INTERFACE ${SUITESPARSE_${lib}_LIBRARY})
-endforeach()
+include(${PROJECT_SOURCE_DIR}/common/suitesparse.cmake)
 
 # Build version recorded in every output file.
 find_package(Git QUIET)
@@ -90,7 +83,7 @@ set(FSIV_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/fsiv)
 install(EXPORT fsivTargets NAMESPACE fsiv:: DESTINATION ${FSIV_CMAKE_DIR})
 include(CMakePackageConfigHelpers)
 # The config finds what the static libraries link (CGAL for ZFM's meshing, and the
-# private fmt and toml++ too) and rebuilds the SuiteSparse target defined above.
+# private fmt and toml++ too) and the SuiteSparse target (common/suitesparse.cmake).
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/fsivConfig.cmake.in [=[
 @PACKAGE_INIT@
 include(CMakeFindDependencyMacro)
@@ -101,15 +94,7 @@ find_dependency(fmt)
 find_dependency(muparser)
 find_dependency(OpenMP COMPONENTS CXX)
 find_dependency(CGAL)
-if(NOT TARGET SuiteSparse::SuiteSparse)
-  find_path(SUITESPARSE_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
-  add_library(SuiteSparse::SuiteSparse INTERFACE IMPORTED)
-  target_include_directories(SuiteSparse::SuiteSparse INTERFACE ${SUITESPARSE_INCLUDE_DIR})
-  foreach(lib cholmod amd colamd camd ccolamd suitesparseconfig)
-    find_library(SUITESPARSE_${lib}_LIBRARY NAMES ${lib} REQUIRED)
-    target_link_libraries(SuiteSparse::SuiteSparse INTERFACE ${SUITESPARSE_${lib}_LIBRARY})
-  endforeach()
-endif()
+include(${CMAKE_CURRENT_LIST_DIR}/suitesparse.cmake)
 include(${CMAKE_CURRENT_LIST_DIR}/fsivTargets.cmake)
 check_required_components(fsiv)
 ]=])
@@ -117,4 +102,4 @@ configure_package_config_file(${CMAKE_CURRENT_BINARY_DIR}/fsivConfig.cmake.in ${
                               INSTALL_DESTINATION ${FSIV_CMAKE_DIR})
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/fsivConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/fsivConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/fsivConfigVersion.cmake
-        DESTINATION ${FSIV_CMAKE_DIR})
+              ${PROJECT_SOURCE_DIR}/common/suitesparse.cmake DESTINATION ${FSIV_CMAKE_DIR})
