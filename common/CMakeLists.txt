@@ -10,3 +10,9 @@ target_link_libraries(fsiv_common
   PUBLIC Eigen3::Eigen SuiteSparse::SuiteSparse HDF5::HDF5 muparser::muparser OpenMP::OpenMP_CXX
   PRIVATE tomlplusplus::tomlplusplus fmt::fmt)
 target_compile_definitions(fsiv_common PRIVATE FSIV_VERSION="${FSIV_VERSION_STRING}")
+# Code built on a sanitized install must be sanitized too: Eigen allocates differently
+# under AddressSanitizer, so an Eigen object made in one and freed in the other breaks.
+if(FSIV_SANITIZE)
+  target_compile_options(fsiv_common INTERFACE -fsanitize=address,undefined)
+  target_link_options(fsiv_common INTERFACE -fsanitize=address,undefined)
+endif()
