@@ -5,8 +5,9 @@
 /// K the viscous operator on the MAC faces (operators.hpp), rho M the faces' masses, theta
 /// 1 for backward Euler and 1/2 for Crank-Nicolson. With a uniform viscosity K has no
 /// u-v coupling (ViscousForm::vector_laplacian) and the two blocks are solved apart, each
-/// a smaller factor. The factors are kept while dt and theta stay the same: the stepper's
-/// dt hysteresis makes that most steps.
+/// a smaller factor. The factors are kept while dt and theta stay the same and no new K
+/// is set (the stepper's dt hysteresis makes that most steps); the masses rho M change
+/// only with the properties, which set a new K too (Simulation::update_properties).
 #include "operators.hpp"
 #include "spd_solver.hpp"
 
