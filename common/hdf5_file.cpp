@@ -139,13 +139,7 @@ std::string Hdf5Group::read_text(const std::string& name) const {
 }
 
 void Hdf5Group::set_attribute(const std::string& name, const std::string& value) {
-  Handle type{H5Tcopy(H5T_C_S1), H5Tclose};
-  H5Tset_size(type.id, value.empty() ? 1 : value.size());
-  Handle space{H5Screate(H5S_SCALAR), H5Sclose};
-  if (H5Aexists(id_, name.c_str()) > 0) H5Adelete(id_, name.c_str());
-  Handle attr{H5Acreate2(id_, name.c_str(), type.id, space.id, H5P_DEFAULT, H5P_DEFAULT), H5Aclose};
-  if (attr.id < 0 || H5Awrite(attr.id, type.id, value.empty() ? "" : value.data()) < 0)
-    fail("cannot write attribute " + name, path_);
+  set_dataset_attribute(".", name, value);
 }
 
 void Hdf5Group::set_attribute(const std::string& name, double value) {
@@ -157,14 +151,17 @@ void Hdf5Group::set_attribute(const std::string& name, double value) {
 }
 
 void Hdf5Group::set_dataset_attribute(const std::string& dataset, const std::string& name, const std::string& value) {
+  // dataset "." is this group itself (set_attribute)
   Handle type{H5Tcopy(H5T_C_S1), H5Tclose};
   H5Tset_size(type.id, value.empty() ? 1 : value.size());
   Handle space{H5Screate(H5S_SCALAR), H5Sclose};
+  if (H5Aexists_by_name(id_, dataset.c_str(), name.c_str(), H5P_DEFAULT) > 0)
+    H5Adelete_by_name(id_, dataset.c_str(), name.c_str(), H5P_DEFAULT);
   Handle attr{H5Acreate_by_name(id_, dataset.c_str(), name.c_str(), type.id, space.id, H5P_DEFAULT, H5P_DEFAULT,
                                 H5P_DEFAULT),
               H5Aclose};
   if (attr.id < 0 || H5Awrite(attr.id, type.id, value.empty() ? "" : value.data()) < 0)
-    fail("cannot write attribute " + name + " of " + dataset, path_);
+    fail("cannot write attribute " + name + (dataset == "." ? "" : " of " + dataset), path_);
 }
 
 bool Hdf5Group::has_attribute(const std::string& name) const { return H5Aexists(id_, name.c_str()) > 0; }

@@ -39,7 +39,7 @@ class Hdf5Group {
 
   void set_attribute(const std::string& name, const std::string& value);
   void set_attribute(const std::string& name, double value);
-  /// A text attribute of this group's dataset `dataset` (a series' unit, say).
+  /// A text attribute of this group's dataset `dataset` (a series' unit, say; "." is the group itself).
   void set_dataset_attribute(const std::string& dataset, const std::string& name, const std::string& value);
   std::string string_attribute(const std::string& name) const;
   double double_attribute(const std::string& name) const;

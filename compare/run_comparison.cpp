@@ -49,9 +49,10 @@ RunFacts read_run_facts(const std::string& path) {
   f.steps = file.root().double_attribute("steps");
   f.wall_s = file.root().double_attribute("wall_s");
   f.t_final = file.root().double_attribute("t_final");
-  if (r.has_series(solid_series(SolidColumn::volume_change))) {
-    for (double v : r.series(solid_series(SolidColumn::volume_change))) f.volume_change_max = std::max(f.volume_change_max, std::fabs(v));
-    f.volume_change_final = last_or_zero(r, solid_series(SolidColumn::volume_change));
+  const std::string volume_change = solid_series(SolidColumn::volume_change);
+  if (r.has_series(volume_change)) {
+    for (double v : r.series(volume_change)) f.volume_change_max = std::max(f.volume_change_max, std::fabs(v));
+    f.volume_change_final = last_or_zero(r, volume_change);
     f.volume_change_det_final = last_or_zero(r, solid_series(SolidColumn::volume_change_det));
     f.max_velocity_inside_final = last_or_zero(r, solid_series(SolidColumn::max_velocity_inside));
     f.elastic_energy_final = last_or_zero(r, solid_series(SolidColumn::elastic_energy));
