@@ -147,9 +147,14 @@ void LevelSetTools::curvature(const CellField& phi, CellField& kappa, bool at_in
 void LevelSetTools::extend(const CellField& phi, CellField& q, double band, int iterations, bool linear,
                            const GhostFill& fill) const {
   const GhostFill ghosts = fill ? fill : GhostFill([this](CellField& f) { bc_.fill_ghosts(f); });
+  // The normals at the boundary cells read phi's ghosts, filled here from its interior:
+  // a caller's shifted copy kept the unshifted ghosts, and a wall row's normal then
+  // pointed at the wall or away from it by the shift alone.
+  CellField level = phi;
+  bc_.fill_ghosts(level);
   auto normal = [&](int i, int j, double& nx, double& ny) {
-    nx = (phi(i + 1, j) - phi(i - 1, j)) / (2 * grid_.dx);
-    ny = (phi(i, j + 1) - phi(i, j - 1)) / (2 * grid_.dy);
+    nx = (level(i + 1, j) - level(i - 1, j)) / (2 * grid_.dx);
+    ny = (level(i, j + 1) - level(i, j - 1)) / (2 * grid_.dy);
     double len = std::hypot(nx, ny);
     if (len == 0) return false;
     nx /= len;
@@ -164,7 +169,7 @@ void LevelSetTools::extend(const CellField& phi, CellField& q, double band, int 
   std::vector<BandCell> cells;
   for_each_cell(grid_, [&](int i, int j) {
     double nx, ny;
-    if (phi(i, j) >= 0 && phi(i, j) < band && normal(i, j, nx, ny)) cells.push_back({i, j, nx, ny});
+    if (level(i, j) >= 0 && level(i, j) < band && normal(i, j, nx, ny)) cells.push_back({i, j, nx, ny});
   });
   // Rows of the band (cells is row-major), for the sweeps that run a row backwards.
   std::vector<size_t> row_start{0};
@@ -213,10 +218,10 @@ void LevelSetTools::extend(const CellField& phi, CellField& q, double band, int 
     // is one-sided into the region, second order where two cells are inside, first order
     // otherwise; a linear field is reproduced either way.
     auto slope = [&](int i, int j, int di, int dj, double h) {
-      const bool minus = phi(i - di, j - dj) < 0, plus = phi(i + di, j + dj) < 0;
+      const bool minus = level(i - di, j - dj) < 0, plus = level(i + di, j + dj) < 0;
       if (plus == minus) return (q(i + di, j + dj) - q(i - di, j - dj)) / (2 * h);
       const int s = plus ? 1 : -1, i1 = i + s * di, j1 = j + s * dj, i2 = i1 + s * di, j2 = j1 + s * dj;
-      if (phi(i2, j2) < 0) return s * (4 * q(i1, j1) - 3 * q(i, j) - q(i2, j2)) / (2 * h);
+      if (level(i2, j2) < 0) return s * (4 * q(i1, j1) - 3 * q(i, j) - q(i2, j2)) / (2 * h);
       return s * (q(i1, j1) - q(i, j)) / h;
     };
     // Only the cells within a few spacings inside are read: a band cell's upwind
@@ -224,7 +229,7 @@ void LevelSetTools::extend(const CellField& phi, CellField& q, double band, int 
     const double deepest = -3 * grid_.min_spacing();
     parallel_for_each_cell(grid_, [&](int i, int j) {
       double nx, ny;
-      if (phi(i, j) < 0 && phi(i, j) > deepest && normal(i, j, nx, ny)) qn(i, j) = nx * slope(i, j, 1, 0, grid_.dx) + ny * slope(i, j, 0, 1, grid_.dy);
+      if (level(i, j) < 0 && level(i, j) > deepest && normal(i, j, nx, ny)) qn(i, j) = nx * slope(i, j, 1, 0, grid_.dx) + ny * slope(i, j, 0, 1, grid_.dy);
     });
     solve(qn, nullptr);
     ghosts(qn);

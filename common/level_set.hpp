@@ -65,6 +65,7 @@ class LevelSetTools {
   /// reproduces a linear field exactly. At most `iterations` / 4 rounds of four sweeps
   /// (two to four converge to 1e-10 of the band's largest value).
   /// The normal derivative of q has q's parity across an axis or wall, so `fill` serves both.
+  /// phi's own ghosts are not read: the normals come from a copy with the boundary rule's ghosts.
   void extend(const CellField& phi, CellField& q, double band, int iterations, bool linear = false,
               const GhostFill& fill = {}) const;
   double enclosed_volume(const CellField& phi, double eps) const;
