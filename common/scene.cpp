@@ -482,7 +482,7 @@ Scene read(const toml::table& root, const std::string& file) {
           (body.divergence_free_outside >= 1 && body.divergence_free_outside <= fit_max)))
       b.fail("divergence_free_outside", std::string("must be 0 (off) or in ") + (zfm ? "[1, 2] with zfm" : "[1, band_cells]") +
                                             " (cells outside the interface)");
-    body.volume_correction = b.boolean("volume_correction", false);
+    body.volume_correction = b.boolean("volume_correction", true);
     const CellsInside in = cells_inside(sc.grid, *body.region);
     if (in.cells.empty())
       b.fail("region", "the body holds no cell centre: it lies outside the domain or is thinner than a cell");

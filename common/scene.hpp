@@ -66,8 +66,8 @@ struct SolidBodySpec {
   /// with solid.transfer = "spread", 0 with "stress")
   double divergence_free_outside = 5.0;
   /// SLS: after each step, move the interface along its normal (in the map) so that the
-  /// enclosed volume equals the material's det A volume (off: the paper's method)
-  bool volume_correction = false;
+  /// enclosed volume equals the body's volume at t = 0 (off: the paper's method)
+  bool volume_correction = true;
 };
 
 /// A centreline profile from published data to compare against at the end of a run.

@@ -419,12 +419,15 @@ double SlsSolid::resting_volume(const Body& b, const CellField& gx, const CellFi
 }
 
 void SlsSolid::restore_volume(Body& b) const {
-  // The enclosed volume is brought back to the material's (det A) volume by moving the
-  // interface a distance delta along its normal: in the map, X' = X - delta grad phi0 /
-  // |grad phi0|^2, so that phi0(X') = phi0(X) - delta to first order. dV/d(delta) is read
-  // from the enclosed volume itself, so the planar and axisymmetric cases are one.
-  const std::array<CellField, 2> g = displacement_with_ghosts(b);
-  const double target = resting_volume(b, g[0], g[1]);
+  // The enclosed volume is brought back to the body's volume at t = 0 (the solid is
+  // incompressible) by moving the interface a distance delta along its normal: in the
+  // map, X' = X - delta grad phi0 / |grad phi0|^2, so that phi0(X') = phi0(X) - delta to
+  // first order. dV/d(delta) is read from the enclosed volume itself, so the planar and
+  // axisymmetric cases are one. The material's own det A volume would be the other
+  // target, but it reads the map's extrapolation in the outer half of the smeared band:
+  // where that folded (the soft disk in shear at 128 x 64, t = 5.73) it fell from 0.1276
+  // to 0.0175 in one step, and the correction moved the interface 2.4 dx inward.
+  const double target = b.volume0;
   const double h = grid_.min_spacing(), probe = 1e-3 * h;
   const double v = tools_.enclosed_volume(b.phi_s, eps_);
   CellField grown = b.phi_s;

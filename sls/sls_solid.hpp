@@ -88,6 +88,10 @@
 /// It costs a CHOLMOD factorization of the band's nodes per step (101^2 cavity: the solid
 /// phase 35.0 against 31.9 ms a step).
 ///
+/// After each step the interface is moved along its normal, in the map, until the body
+/// encloses its initial volume again (volume_correction, a body key, default on; the paper
+/// has no such step, and ZFM has its own). sls/README.md compares the two settings.
+///
 /// Beyond the band the map is reset to the identity (xi = 0): it is never used there,
 /// and tracked it winds up without bound in a vortex.
 ///
@@ -176,7 +180,7 @@ class SlsSolid final : public SolidModel {
   /// The resting volume of b's material, sum chi det A^-1 dV (the ghosts of xi filled).
   double resting_volume(const Body& b, const CellField& gx, const CellField& gy) const;
   /// With volume_correction: moves b's interface along its normal, in the map, until the
-  /// enclosed volume equals the material's resting volume.
+  /// enclosed volume equals its volume at t = 0.
   void restore_volume(Body& b) const;
   /// Body k's stress from its displacement with the ghosts filled (gx, gy), which the
   /// diagnostics reuse for det A.

@@ -109,8 +109,8 @@ TEST_CASE("Overrides set any key, and bad overrides are named", "[scene]") {
                                              "shear_modulus = 1.0\n";
   CHECK(error_of(with_body, {"solid.bodies.0.tracked_outside=0"}).empty());
   CHECK(parse_scene(with_body, "good.toml", {}).solid_bodies.at(0).extend_from == "interface");
-  CHECK(!parse_scene(with_body, "good.toml", {}).solid_bodies.at(0).volume_correction);
-  CHECK(parse_scene(with_body, "good.toml", {"solid.bodies.0.volume_correction=true"}).solid_bodies.at(0).volume_correction);
+  CHECK(parse_scene(with_body, "good.toml", {}).solid_bodies.at(0).volume_correction);
+  CHECK(!parse_scene(with_body, "good.toml", {"solid.bodies.0.volume_correction=false"}).solid_bodies.at(0).volume_correction);
   CHECK(!error_of(with_body, {"solid.bodies.0.volume_correction=1.5"}).empty());
   CHECK(parse_scene(with_body, "good.toml", {"solid.bodies.0.extend_from=\"core\""}).solid_bodies.at(0).extend_from == "core");
   CHECK(std::regex_search(error_of(with_body, {"solid.bodies.0.extend_from=\"middle\""}),

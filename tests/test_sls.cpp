@@ -257,11 +257,12 @@ TEST_CASE("SLS across a periodic seam: a disk placed across it keeps its whole a
   CHECK(across.diagnostics(false).max_stress <= 1e-12);
 }
 
-TEST_CASE("SLS volume correction: the disk carried by the lid keeps its area within 0.15 %", "[sls]") {
-  // data/scenes/disk_lid_cavity.toml at 64^2: the area drifts by 0.30 % at most without
-  // the correction (test_stability), the contour of phi_s leaving the material; with it,
-  // 0.097 % at most (sls/README.md).
-  Scene sc = test::scene("disk_lid_cavity", {"output.interval=0", "solid.bodies.0.volume_correction=true"});
+TEST_CASE("SLS volume correction: the disk carried past a moving wall keeps its area to 1e-6", "[sls]") {
+  // data/scenes/disk_wall_gap.toml (a one-cell gap at 64 cells across) with the
+  // defaults: the interface is moved back to the initial area after each step, so what is
+  // left is the one Newton step's error (measured 6.7e-8 at most). Without the correction
+  // the area drifts by 0.42 % (sls/README.md).
+  Scene sc = test::scene("disk_wall_gap", {"output.interval=0"});
   Simulation sim(sc, make_solid(sc));
   double drift = 0;
   while (sim.time() < sc.t_end - 1e-9) {
@@ -269,6 +270,6 @@ TEST_CASE("SLS volume correction: the disk carried by the lid keeps its area wit
     REQUIRE(r.max_velocity < 10);
     drift = std::max(drift, std::abs(r.solid_at(SolidColumn::volume_change)));
   }
-  std::printf("disk by the lid with the volume correction: area drift %.3g at most\n", drift);
-  CHECK(drift <= 1.5e-3);
+  std::printf("disk past a moving wall with the volume correction: area drift %.3g at most\n", drift);
+  CHECK(drift <= 1e-6);
 }
