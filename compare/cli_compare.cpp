@@ -142,7 +142,7 @@ struct PairArgs {
   std::vector<std::string> sets;
   std::vector<double> overlays;
   int jobs = default_jobs();
-  bool json = false, quiet = false, no_report = false;
+  bool json = false, quiet = false, no_report = false, fresh = false;
 };
 
 int pair(const PairArgs& a) {
@@ -166,11 +166,14 @@ int pair(const PairArgs& a) {
   if (!a.quiet && !a.json) std::cout << fmt::format("running {} with sls and zfm ({} at a time) into {}/\n", a.scene, a.jobs, dir);
   std::vector<RunOutcome> res;
   try {
-    res = run_requests(requests, a.jobs);
+    res = run_requests(requests, {a.jobs, !a.fresh});
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return exit_bad_input;
   }
+  for (size_t k = 0; k < res.size(); ++k)
+    if (res[k].reused && !a.quiet && !a.json)
+      std::cout << fmt::format("reused     {} (complete, same scene; --fresh runs it again)\n", requests[k].out);
   bool blew_up = false;
   for (size_t k = 0; k < res.size(); ++k) {
     if (res[k].exit_code == exit_ok || res[k].exit_code == exit_check_failed) continue;
@@ -224,9 +227,11 @@ CommandRunner add_pair_command(CLI::App& app) {
   c->add_option("--line", a->line, "Also compare u along x=VALUE or y=VALUE");
   c->add_option("--overlay", a->overlays, "Draw the interfaces at the snapshot nearest this time (repeatable)");
   c->add_flag("--no-report", a->no_report, "Skip report.html");
+  c->add_flag("--fresh", a->fresh, "Run both again even where OUT holds a complete run of the same scene");
   c->add_flag("--json", a->json, "Print the comparison as JSON");
   c->add_flag("--quiet", a->quiet, "Print nothing but errors");
   c->footer("Writes OUT/sls.h5, OUT/zfm.h5 (+ .xmf), their logs, OUT/compare.json and OUT/report.html.\n"
+            "A run whose file in OUT is complete, of the same resolved scene and newer than fsiv, is reused.\n"
             "Exit codes: 0 ok, 2 bad input or a run failed to start, 3 a run blew up (compared up to its last snapshot).");
   return [a] { return pair(*a); };
 }

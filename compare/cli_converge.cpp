@@ -24,7 +24,7 @@ struct ConvergeArgs {
   std::vector<std::string> sets;
   double time = 0;
   int jobs = default_jobs();
-  bool json = false, no_report = false;
+  bool json = false, no_report = false, fresh = false;
 };
 
 std::vector<std::string> split(const std::string& text) {
@@ -88,7 +88,7 @@ int converge(const ConvergeArgs& a) {
   std::filesystem::create_directories(dir);
   std::vector<LadderStudy> studies;
   try {
-    studies = run_ladders(a.scene, a.sets, split(a.backends), cells, a.line, a.norm, a.time, dir, a.jobs);
+    studies = run_ladders(a.scene, a.sets, split(a.backends), cells, a.line, a.norm, a.time, dir, {a.jobs, !a.fresh});
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return exit_bad_input;
@@ -148,10 +148,13 @@ CommandRunner add_converge_command(CLI::App& app) {
   c->add_option("--out", a->out, "Output folder (default: converge-SCENE-STEM)");
   c->add_option("--jobs", a->jobs, "Runs at once (default: 2 on two or more cores, else 1)")->check(CLI::Range(1, 64));
   c->add_flag("--no-report", a->no_report, "Skip report.html");
+  c->add_flag("--fresh", a->fresh, "Run every level again even where OUT holds a complete run of the same scene");
   c->add_flag("--json", a->json, "Print converge.json");
   c->footer("Each level keeps the scene's aspect ratio (nx = N nx0 / ny0). Errors are of u along the line in the\n"
             "last snapshot, against the finest level interpolated along the line; orders pairwise and by least\n"
-            "squares; wall_s is each run's solver time. Exit codes: 0 ok, 2 bad input, 3 a run failed.");
+            "squares; wall_s is each run's solver time. A level whose run file in OUT is complete, of the same\n"
+            "resolved scene and newer than fsiv, is reused (--fresh runs it again).\n"
+            "Exit codes: 0 ok, 2 bad input, 3 a run failed.");
   return [a] { return converge(*a); };
 }
 

@@ -24,7 +24,7 @@ namespace {
 struct GateArgs {
   std::string file, junit, out;
   int jobs = default_jobs();
-  bool json = false;
+  bool json = false, fresh = false;
 };
 
 struct GateResult {
@@ -59,11 +59,11 @@ double run_metric(const std::string& metric, bool blew_up, const RunFacts& f) {
   throw std::logic_error("gate metric '" + metric + "' has no run value");
 }
 
-GateResult evaluate(const Gate& g, const std::string& dir, int jobs, RunCache& runs) {
+GateResult evaluate(const Gate& g, const std::string& dir, const RunPolicy& policy, RunCache& runs) {
   GateResult res;
   std::filesystem::create_directories(dir);
   if (!g.ladder.empty()) {
-    auto studies = run_ladders(g.scene, g.sets, {g.backend}, g.ladder, g.line, g.norm, g.time, dir, jobs, &runs);
+    auto studies = run_ladders(g.scene, g.sets, {g.backend}, g.ladder, g.line, g.norm, g.time, dir, policy, &runs);
     const LadderStudy& s = studies.front();
     if (!s.failure.empty()) {
       res.message = s.failure;
@@ -78,7 +78,7 @@ GateResult evaluate(const Gate& g, const std::string& dir, int jobs, RunCache& r
   }
   if (g.backend == "pair") {
     std::vector<RunRequest> req{{g.scene, "sls", dir + "/sls.h5", g.sets}, {g.scene, "zfm", dir + "/zfm.h5", g.sets}};
-    auto out = run_requests(req, jobs);
+    auto out = run_requests(req, policy);
     for (size_t k = 0; k < out.size(); ++k)
       if (out[k].exit_code != exit_ok && out[k].exit_code != exit_check_failed) {
         res.message = "the " + req[k].backend + " run exited with " + std::to_string(out[k].exit_code) + ": " + out[k].log;
@@ -104,7 +104,7 @@ GateResult evaluate(const Gate& g, const std::string& dir, int jobs, RunCache& r
     req.out = done->second.first;
     o = done->second.second;
   } else {
-    o = run_requests({req}, 1).front();
+    o = run_requests({req}, {1, policy.reuse}).front();
     runs[key] = {req.out, o};
   }
   if (o.exit_code == exit_bad_input || !std::filesystem::exists(req.out)) {
@@ -159,7 +159,7 @@ int gate(const GateArgs& a) {
     auto start = std::chrono::steady_clock::now();
     GateResult r;
     try {
-      r = evaluate(g, dir + "/" + slug(g.name), a.jobs, runs);
+      r = evaluate(g, dir + "/" + slug(g.name), {a.jobs, !a.fresh}, runs);
     } catch (const std::exception& e) {
       r.message = e.what();
     }
@@ -195,6 +195,11 @@ int gate(const GateArgs& a) {
     std::cout << nlohmann::json{{"file", a.file}, {"failures", failures}, {"gates", j}}.dump(2) << "\n";
   } else {
     std::cout << fmt::format("{} of {} gates passed\n", gates.size() - failures, gates.size());
+    size_t reused = 0;
+    for (const auto& run : runs) reused += run.second.second.reused ? 1 : 0;
+    if (reused > 0)
+      std::cout << fmt::format("{} of the runs were complete in {}/ from before and reused (--fresh runs them again)\n",
+                               reused, dir);
   }
   if (!a.junit.empty()) {
     double total = 0;
@@ -232,7 +237,9 @@ CommandRunner add_gate_command(CLI::App& app) {
   c->add_option("--out", a->out, "Folder for the gates' runs (default: gate-FILE-STEM)");
   c->add_option("--jobs", a->jobs, "Runs at once within a gate (default: 2 on two or more cores, else 1)")->check(CLI::Range(1, 64));
   c->add_flag("--json", a->json, "Print the results as JSON");
+  c->add_flag("--fresh", a->fresh, "Run every gate's runs again even where OUT holds complete ones of the same scene");
   c->footer("Gate file format, metrics and bounds: compare/gate_file.hpp and the README.\n"
+            "A run whose file in OUT is complete, of the same resolved scene and newer than fsiv, is reused.\n"
             "Exit codes: 0 all gates pass, 1 a gate fails (or could not be evaluated), 2 a malformed gate file.");
   return [a] { return gate(*a); };
 }

@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+
+#include <nlohmann/json.hpp>
 
 #include "hdf5_file.hpp"
 #include "parallel.hpp"
@@ -23,15 +26,70 @@ std::string fsiv_executable() {
   return env && *env ? std::string(env) : self_executable();
 }
 
-std::vector<RunOutcome> run_requests(const std::vector<RunRequest>& requests, int jobs) {
+namespace {
+
+std::string stem_of(const RunRequest& r) { return r.out.substr(0, r.out.rfind(".h5")); }
+
+std::string text_of(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+}  // namespace
+
+std::optional<RunOutcome> reusable_run(const RunRequest& r, const std::string& exe) {
+  namespace fs = std::filesystem;
+  const std::string summary = stem_of(r) + ".run.json";
+  std::error_code ec;
+  if (!fs::exists(r.out, ec) || !fs::exists(summary, ec)) return std::nullopt;
+  const auto built = fs::last_write_time(exe, ec);
+  if (ec || !(fs::last_write_time(r.out, ec) > built) || ec) return std::nullopt;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(text_of(summary));
+    if (j.at("status") != "completed") return std::nullopt;
+    for (const auto& ref : j.at("references"))
+      if (!ref.at("ok").get<bool>()) return std::nullopt;
+    std::vector<std::string> sets = r.sets;
+    if (!r.backend.empty()) sets.push_back("solid.backend=" + r.backend);
+    const std::string resolved = load_scene(r.scene, sets).resolved;
+    Hdf5File f(r.out, Hdf5File::Mode::read);
+    if (f.root().string_attribute("status") != "completed" || f.root().read_text("scene") != resolved)
+      return std::nullopt;
+    RunOutcome o;
+    o.exit_code = 0;
+    o.wall_s = f.root().double_attribute("wall_s");
+    o.log = text_of(stem_of(r) + ".log");
+    o.reused = true;
+    return o;
+  } catch (const std::exception&) {  // unreadable, or a scene that no longer loads: run it
+    return std::nullopt;
+  }
+}
+
+std::vector<RunOutcome> run_requests(const std::vector<RunRequest>& all, const RunPolicy& policy) {
   const std::string exe = fsiv_executable();
+  std::vector<RunOutcome> out(all.size());
+  std::vector<RunRequest> requests;
+  std::vector<size_t> made_at;
+  for (size_t k = 0; k < all.size(); ++k) {
+    std::optional<RunOutcome> before = policy.reuse ? reusable_run(all[k], exe) : std::nullopt;
+    if (before) {
+      out[k] = *before;
+    } else {
+      requests.push_back(all[k]);
+      made_at.push_back(k);
+    }
+  }
   // The cores are shared among the runs at once.
+  const int jobs = policy.jobs;
   const int at_once = std::max(1, std::min(jobs, static_cast<int>(requests.size())));
   const std::string threads = std::to_string(std::max(1, available_cores() / at_once));
   std::vector<Job> work;
   for (const RunRequest& r : requests) {
     Job j;
-    std::string stem = r.out.substr(0, r.out.rfind(".h5"));
+    std::string stem = stem_of(r);
     j.argv = {exe, "run", r.scene, "--out", r.out, "--json", "--threads", threads};
     if (!r.backend.empty()) j.argv.insert(j.argv.end(), {"--solid", r.backend});
     for (const auto& s : r.sets) j.argv.insert(j.argv.end(), {"--set", s});
@@ -39,19 +97,16 @@ std::vector<RunOutcome> run_requests(const std::vector<RunRequest>& requests, in
     j.stderr_path = stem + ".log";
     work.push_back(j);
   }
-  std::vector<JobResult> res = run_jobs(work, jobs);
-  std::vector<RunOutcome> out(requests.size());
-  for (size_t k = 0; k < requests.size(); ++k) {
-    out[k].exit_code = res[k].exit_code;
-    std::ifstream log(work[k].stderr_path);
-    std::ostringstream text;
-    text << log.rdbuf();
-    out[k].log = text.str();
+  std::vector<JobResult> res = work.empty() ? std::vector<JobResult>{} : run_jobs(work, jobs);
+  for (size_t m = 0; m < requests.size(); ++m) {
+    RunOutcome& o = out[made_at[m]];
+    o.exit_code = res[m].exit_code;
+    o.log = text_of(work[m].stderr_path);
     try {
-      Hdf5File f(requests[k].out, Hdf5File::Mode::read);
-      out[k].wall_s = f.root().double_attribute("wall_s");
+      Hdf5File f(requests[m].out, Hdf5File::Mode::read);
+      o.wall_s = f.root().double_attribute("wall_s");
     } catch (const std::exception&) {
-      out[k].wall_s = 0;
+      o.wall_s = 0;
     }
   }
   return out;
@@ -66,7 +121,7 @@ std::string run_key(const RunRequest& r) {
 std::vector<LadderStudy> run_ladders(const std::string& scene, const std::vector<std::string>& sets,
                                      const std::vector<std::string>& backends, const std::vector<int>& cells,
                                      const std::string& line, const std::string& norm, double time,
-                                     const std::string& dir, int jobs, RunCache* cache) {
+                                     const std::string& dir, const RunPolicy& policy, RunCache* cache) {
   Scene base = load_scene(scene, sets);
   std::vector<LadderLevel> levels = ladder_levels(base, cells);
   std::vector<RunRequest> requests;
@@ -91,7 +146,7 @@ std::vector<LadderStudy> run_ladders(const std::string& scene, const std::vector
       missing_at.push_back(k);
     }
   }
-  std::vector<RunOutcome> made = run_requests(missing, jobs);
+  std::vector<RunOutcome> made = run_requests(missing, policy);
   for (size_t m = 0; m < missing.size(); ++m) {
     outcomes[missing_at[m]] = made[m];
     if (cache) (*cache)[run_key(missing[m])] = {missing[m].out, made[m]};

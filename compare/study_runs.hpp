@@ -3,6 +3,7 @@
 /// The runs behind fsiv pair, converge and gate: each an `fsiv run` child process
 /// (process_pool.hpp) writing OUT.h5, its JSON summary OUT.run.json and its log OUT.log.
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -18,18 +19,34 @@ struct RunRequest {
 
 struct RunOutcome {
   int exit_code = -1;
-  double wall_s = 0;  ///< the solver's wall time, from the run file (0 if it has none)
-  std::string log;    ///< the child's standard error
+  double wall_s = 0;    ///< the solver's wall time, from the run file (0 if it has none)
+  std::string log;      ///< the child's standard error
+  bool reused = false;  ///< read from a run file made before (reusable_run), not run again
 };
 
 /// Runs at once by default: two where the machine has two cores or more, else one.
 int default_jobs();
 
+/// How a command's runs are made: how many at once, and whether a complete run file left
+/// by an earlier command is reused (reusable_run; --fresh turns it off).
+struct RunPolicy {
+  int jobs = default_jobs();
+  bool reuse = true;
+};
+
 /// The fsiv executable children run: $FSIV_EXECUTABLE if set, else this process's own.
 std::string fsiv_executable();
 
-/// Runs the requests, `jobs` at a time. Throws std::runtime_error if a child cannot start.
-std::vector<RunOutcome> run_requests(const std::vector<RunRequest>& requests, int jobs);
+/// The outcome of a run already made, if request.out holds one: a run file with status
+/// "completed", written after the fsiv executable `exe` was (so a rebuilt fsiv runs again),
+/// of the same resolved scene (the TOML after overrides), beside a JSON summary whose
+/// reference checks all passed. So an interrupted pair, converge or gate, started again
+/// into the same folder, runs only what is missing or incomplete.
+std::optional<RunOutcome> reusable_run(const RunRequest& request, const std::string& exe);
+
+/// Runs the requests, policy.jobs at a time, reusing complete runs if policy.reuse.
+/// Throws std::runtime_error if a child cannot start.
+std::vector<RunOutcome> run_requests(const std::vector<RunRequest>& requests, const RunPolicy& policy);
 
 /// Runs one command has already made (fsiv gate: gates on the same runs share them):
 /// run_key(request) -> (its file, its outcome).
@@ -53,6 +70,6 @@ struct LadderStudy {
 std::vector<LadderStudy> run_ladders(const std::string& scene, const std::vector<std::string>& sets,
                                      const std::vector<std::string>& backends, const std::vector<int>& cells,
                                      const std::string& line, const std::string& norm, double time,
-                                     const std::string& dir, int jobs, RunCache* cache = nullptr);
+                                     const std::string& dir, const RunPolicy& policy, RunCache* cache = nullptr);
 
 }  // namespace fsiv

@@ -280,3 +280,41 @@ TEST_CASE("fsiv gate: divide_by and two-sided bounds, and gates on the same run 
     CHECK(err.str().find(key) != std::string::npos);
   }
 }
+
+TEST_CASE("fsiv converge again into the same folder runs only what is missing or changed, and --fresh runs all",
+          "[compare]") {
+  use_built_fsiv();
+  const std::string dir = test::scratch_dir("converge_reuse");
+  auto converge = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args{"converge", test::scene_path("couette_elastic_layer"), "--ladder", "12,24,48", "--line",
+                                  "x=0.0625", "--backends", "sls", "--out", dir, "--no-report", "--json", "--time", "0.5"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    std::ostringstream out;
+    auto* old = std::cout.rdbuf(out.rdbuf());
+    const int rc = cli_main(args);
+    std::cout.rdbuf(old);
+    REQUIRE(rc == exit_ok);
+    return nlohmann::json::parse(out.str())["ladders"]["sls"]["orders"]["least_squares"].get<double>();
+  };
+  auto stamps = [&] {
+    std::vector<std::filesystem::file_time_type> t;
+    for (const char* level : {"12", "24", "48"}) t.push_back(std::filesystem::last_write_time(dir + "/sls_" + level + ".h5"));
+    return t;
+  };
+  const double first = converge({});
+  const auto made = stamps();
+  CHECK(converge({}) == first);  // the same runs, read again
+  CHECK(stamps() == made);
+  std::filesystem::remove(dir + "/sls_24.h5");  // as an interrupted ladder leaves it: no complete file
+  CHECK(converge({}) == first);
+  const auto again = stamps();
+  CHECK(again[0] == made[0]);
+  CHECK(again[1] != made[1]);
+  CHECK(again[2] == made[2]);
+  converge({"--set", "time.cfl=0.4"});  // another resolved scene: every level runs
+  const auto changed = stamps();
+  for (size_t k = 0; k < 3; ++k) CHECK(changed[k] != again[k]);
+  converge({"--set", "time.cfl=0.4", "--fresh"});
+  const auto fresh = stamps();
+  for (size_t k = 0; k < 3; ++k) CHECK(fresh[k] != changed[k]);
+}
