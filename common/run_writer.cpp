@@ -31,6 +31,12 @@ const std::vector<std::string>& series_names() {
 
 }  // namespace
 
+long run_writer_of(const std::string& run) {
+  long owner = 0;
+  std::ifstream(run + ".lock") >> owner;
+  return owner > 0 && owner != getpid() && kill(static_cast<pid_t>(owner), 0) == 0 ? owner : 0;
+}
+
 RunWriter::Lock::Lock(const std::string& run) : path_(run + ".lock") {
   for (int attempt = 0; attempt < 2; ++attempt) {
     const int fd = open(path_.c_str(), O_CREAT | O_EXCL | O_WRONLY, 0644);
@@ -45,8 +51,8 @@ RunWriter::Lock::Lock(const std::string& run) : path_(run + ".lock") {
     long owner = 0;
     std::ifstream(path_) >> owner;
     if (owner > 0 && kill(static_cast<pid_t>(owner), 0) == 0)
-      throw std::runtime_error(run + ": another fsiv (pid " + std::to_string(owner) +
-                               ") is writing this run; wait for it, or give another --out");
+      throw std::runtime_error(run + ": another fsiv (pid " + std::to_string(owner) + ") " + run_locked_phrase +
+                               "; wait for it, or give another --out");
     std::remove(path_.c_str());  // its writer has died (killed): take the lock over
   }
   throw std::runtime_error("cannot create " + path_ + ": " + std::strerror(errno));

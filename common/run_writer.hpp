@@ -36,6 +36,11 @@ namespace fsiv {
 /// This build's version (git describe at configure time), as the run files record it.
 const char* fsiv_version();
 
+/// The pid of a live process other than this one that holds RUN.h5's lock (is writing it),
+/// or 0. Its refusal message to a second writer contains run_locked_phrase.
+long run_writer_of(const std::string& run);
+inline constexpr const char* run_locked_phrase = "is writing this run";
+
 class RunWriter {
  public:
   RunWriter(const std::string& path, const Simulation& sim);

@@ -198,8 +198,8 @@ int gate(const GateArgs& a) {
     size_t reused = 0;
     for (const auto& run : runs) reused += run.second.second.reused ? 1 : 0;
     if (reused > 0)
-      std::cout << fmt::format("{} of the runs were complete in {}/ from before and reused (--fresh runs them again)\n",
-                               reused, dir);
+      std::cout << fmt::format("{} of the runs were not made again: their files in {}/ were complete (--fresh runs "
+                               "them again)\n", reused, dir);
   }
   if (!a.junit.empty()) {
     double total = 0;

@@ -1,6 +1,7 @@
 #include "study_runs.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -8,11 +9,15 @@
 #include <stdexcept>
 #include <thread>
 
+#include <unistd.h>
+
 #include <nlohmann/json.hpp>
 
+#include "cli.hpp"
 #include "hdf5_file.hpp"
 #include "parallel.hpp"
 #include "process_pool.hpp"
+#include "run_writer.hpp"
 
 namespace fsiv {
 
@@ -93,15 +98,42 @@ std::vector<RunOutcome> run_requests(const std::vector<RunRequest>& all, const R
     j.argv = {exe, "run", r.scene, "--out", r.out, "--json", "--threads", threads};
     if (!r.backend.empty()) j.argv.insert(j.argv.end(), {"--solid", r.backend});
     for (const auto& s : r.sets) j.argv.insert(j.argv.end(), {"--set", s});
-    j.stdout_path = stem + ".run.json";
-    j.stderr_path = stem + ".log";
+    // Written under this command's own names, and moved into place once the run is over:
+    // a second command refused the same run must not truncate the first one's.
+    const std::string mine = "." + std::to_string(getpid());
+    j.stdout_path = stem + ".run.json" + mine;
+    j.stderr_path = stem + ".log" + mine;
     work.push_back(j);
   }
   std::vector<JobResult> res = work.empty() ? std::vector<JobResult>{} : run_jobs(work, jobs);
+  // A run refused because another command was writing the same file (two gate commands
+  // on one folder): wait until that writer is done, then take its run if it completed
+  // (reusable_run), or make it here after all.
+  std::vector<bool> taken(requests.size(), false);
   for (size_t m = 0; m < requests.size(); ++m) {
+    if (res[m].exit_code != exit_bad_input || text_of(work[m].stderr_path).find(run_locked_phrase) == std::string::npos)
+      continue;
+    while (run_writer_of(requests[m].out) != 0) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    if (std::optional<RunOutcome> theirs = reusable_run(requests[m], exe)) {
+      out[made_at[m]] = *theirs;
+      taken[m] = true;
+    } else {
+      res[m] = run_jobs({work[m]}, 1).front();
+    }
+  }
+  for (size_t m = 0; m < requests.size(); ++m) {
+    const std::string stem = stem_of(requests[m]);
+    std::error_code ec;
+    if (taken[m]) {
+      std::filesystem::remove(work[m].stdout_path, ec);
+      std::filesystem::remove(work[m].stderr_path, ec);
+      continue;
+    }
+    std::filesystem::rename(work[m].stdout_path, stem + ".run.json", ec);
+    std::filesystem::rename(work[m].stderr_path, stem + ".log", ec);
     RunOutcome& o = out[made_at[m]];
     o.exit_code = res[m].exit_code;
-    o.log = text_of(work[m].stderr_path);
+    o.log = text_of(stem + ".log");
     try {
       Hdf5File f(requests[m].out, Hdf5File::Mode::read);
       o.wall_s = f.root().double_attribute("wall_s");

@@ -318,3 +318,43 @@ TEST_CASE("fsiv converge again into the same folder runs only what is missing or
   const auto fresh = stamps();
   for (size_t k = 0; k < 3; ++k) CHECK(fresh[k] != changed[k]);
 }
+
+TEST_CASE("Two fsiv gate commands at once on one folder, with more jobs than cores: both pass, every file whole",
+          "[compare]") {
+  const std::string dir = test::scratch_dir("gate_twice");
+  const std::string couette = test::scene_path("couette_elastic_layer");
+  std::ofstream(dir + "/g.toml") << "[[gate]]\nname = \"ladder\"\nscene = \"" << couette
+                                 << "\"\nbackend = \"sls\"\nset = [\"time.end=0.3\"]\nladder = [12, 24, 48]\n"
+                                    "line = \"x=0.0625\"\nmetric = \"order\"\nmin = 0.1\n\n"
+                                 << "[[gate]]\nname = \"pair\"\nscene = \"" << couette
+                                 << "\"\nbackend = \"pair\"\nset = [\"time.end=0.3\", \"output.interval=0.1\"]\n"
+                                    "metric = \"interface_hausdorff_dx\"\nmax = 1.0\n\n"
+                                 << "[[gate]]\nname = \"one run\"\nscene = \"" << couette
+                                 << "\"\nbackend = \"zfm\"\nset = [\"time.end=0.3\"]\nmetric = \"completed\"\nmin = 1\n";
+  // Each command waits for the runs the other is writing and takes them (study_runs.hpp).
+  const std::string gate = std::string("FSIV_EXECUTABLE=") + FSIV_CLI + " " + FSIV_CLI + " gate " + dir + "/g.toml --out " +
+                           dir + "/runs --jobs 6";
+  const std::string both = "(" + gate + " > " + dir + "/one.txt 2>&1; echo $? > " + dir + "/one.rc) & (" + gate + " > " +
+                           dir + "/two.txt 2>&1; echo $? > " + dir + "/two.rc) & wait";
+  REQUIRE(std::system(("sh -c '" + both + "'").c_str()) == 0);
+  for (const char* name : {"one", "two"}) {
+    const std::string table = read_text(dir + "/" + name + ".txt");
+    std::printf("%s", table.c_str());
+    INFO(table);
+    CHECK(read_text(dir + "/" + name + ".rc") == "0\n");
+    CHECK(table.find("3 of 3 gates passed") != std::string::npos);
+  }
+  int run_files = 0;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir + "/runs")) {
+    if (!e.is_regular_file()) continue;
+    const std::string path = e.path().string(), ext = e.path().extension().string();
+    INFO(path);
+    CHECK(ext != ".partial");
+    CHECK(ext != ".lock");
+    CHECK((ext == ".h5" || ext == ".xmf" || ext == ".log" || ext == ".json"));  // no command's leftovers
+    if (ext != ".h5") continue;
+    ++run_files;
+    CHECK(read_run_facts(path).status == "completed");
+  }
+  CHECK(run_files == 6);  // a three-level ladder, a pair and one run
+}
