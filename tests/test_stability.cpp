@@ -305,7 +305,8 @@ TEST_CASE("The droplet case without the sphere builds no solid", "[stability]") 
   CHECK(r.phase_s[static_cast<int>(Phase::interfaces)] > 0.0);
 }
 
-TEST_CASE("The droplet case, coarse: both back-ends complete and agree (the curves do not hold yet)", "[stability][long]") {
+TEST_CASE("The droplet case, coarse: both back-ends complete and their curves agree within 1 % before the pinch-off",
+          "[stability][long]") {
   // dx = 1.6 um (50 x 125), eps = 3.2 um, to t = 70 us: the issue's coarse acceptance.
   struct Curve {
     std::vector<double> t, umax;
@@ -341,7 +342,8 @@ TEST_CASE("The droplet case, coarse: both back-ends complete and agree (the curv
   // Up to 55 us, before the pinch-off, the gap measures how the two solids differ (0.3 to
   // 0.5 % at time.cfl 1 down to 0.125). At about 58 us the draining neck pinches off onto
   // the sphere's top, and the max velocity's spikes there move with the time step by as
-  // much as with the back-end (data/README.md).
+  // much as with the back-end (data/README.md): over the pinch-off the gap is reported,
+  // not bounded (the SLS issue withdrew its pointwise 10 %).
   const double before_pinch_off = 55.0;
   double worst = 0, worst_before = 0, worst_t = 0, worst_sls = 0, worst_zfm = 0;
   for (size_t k = 0, m = 0; k < sls.t.size(); ++k) {
@@ -365,6 +367,5 @@ TEST_CASE("The droplet case, coarse: both back-ends complete and agree (the curv
   CHECK(zfm.completed);
   CHECK(sls.volume_change < 1e-2);
   CHECK(zfm.volume_change < 1e-2);
-  CHECK(worst_before <= 0.1);
-  CHECK(worst <= 0.1);
+  CHECK(worst_before <= 0.01);
 }
