@@ -18,6 +18,7 @@
 #include "parallel.hpp"
 #include "process_pool.hpp"
 #include "run_writer.hpp"
+#include "stop_request.hpp"
 
 namespace fsiv {
 
@@ -108,12 +109,17 @@ std::vector<RunOutcome> run_requests(const std::vector<RunRequest>& all, const R
   std::vector<JobResult> res = work.empty() ? std::vector<JobResult>{} : run_jobs(work, jobs);
   // A run refused because another command was writing the same file (two gate commands
   // on one folder): wait until that writer is done, then take its run if it completed
-  // (reusable_run), or make it here after all.
+  // (reusable_run), or make it here after all (also when the other command has not yet
+  // moved the run's JSON summary into place: its batch is still going). A stop signal
+  // ends the wait as it ends the children.
   std::vector<bool> taken(requests.size(), false);
   for (size_t m = 0; m < requests.size(); ++m) {
     if (res[m].exit_code != exit_bad_input || text_of(work[m].stderr_path).find(run_locked_phrase) == std::string::npos)
       continue;
-    while (run_writer_of(requests[m].out) != 0) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    while (run_writer_of(requests[m].out) != 0) {
+      if (int sig = stop_signal()) throw StopRequested{sig};
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
     if (std::optional<RunOutcome> theirs = reusable_run(requests[m], exe)) {
       out[made_at[m]] = *theirs;
       taken[m] = true;
