@@ -29,12 +29,18 @@ const std::vector<std::string>& series_names() {
   return names;
 }
 
+/// The pid in a lock file if that process is alive, else 0.
+long live_lock_owner(const std::string& lock) {
+  long owner = 0;
+  std::ifstream(lock) >> owner;
+  return owner > 0 && kill(static_cast<pid_t>(owner), 0) == 0 ? owner : 0;
+}
+
 }  // namespace
 
 long run_writer_of(const std::string& run) {
-  long owner = 0;
-  std::ifstream(run + ".lock") >> owner;
-  return owner > 0 && owner != getpid() && kill(static_cast<pid_t>(owner), 0) == 0 ? owner : 0;
+  const long owner = live_lock_owner(run + ".lock");
+  return owner != getpid() ? owner : 0;
 }
 
 RunWriter::Lock::Lock(const std::string& run) : path_(run + ".lock") {
@@ -48,9 +54,7 @@ RunWriter::Lock::Lock(const std::string& run) : path_(run + ".lock") {
       return;
     }
     if (errno != EEXIST) break;
-    long owner = 0;
-    std::ifstream(path_) >> owner;
-    if (owner > 0 && kill(static_cast<pid_t>(owner), 0) == 0)
+    if (const long owner = live_lock_owner(path_))
       throw std::runtime_error(run + ": another fsiv (pid " + std::to_string(owner) + ") " + run_locked_phrase +
                                "; wait for it, or give another --out");
     std::remove(path_.c_str());  // its writer has died (killed): take the lock over
