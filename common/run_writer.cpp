@@ -1,6 +1,5 @@
 #include "run_writer.hpp"
 
-#include <fcntl.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -44,22 +43,30 @@ long run_writer_of(const std::string& run) {
 }
 
 RunWriter::Lock::Lock(const std::string& run) : path_(run + ".lock") {
-  for (int attempt = 0; attempt < 2; ++attempt) {
-    const int fd = open(path_.c_str(), O_CREAT | O_EXCL | O_WRONLY, 0644);
-    if (fd >= 0) {
-      const std::string pid = std::to_string(getpid()) + "\n";
-      const bool written = write(fd, pid.data(), pid.size()) == static_cast<ssize_t>(pid.size());
-      close(fd);
-      if (!written) break;
+  // The pid is written to a file of this process's own first, then linked to the lock's
+  // name, which fails if the lock exists: so a lock is never seen empty. Created empty and
+  // then written, a second fsiv could read it between the two, take it for a dead
+  // writer's and remove it, and both wrote the same .partial (two gate commands on one
+  // folder: HDF5 could not create the file).
+  const std::string mine = path_ + "." + std::to_string(getpid());
+  const bool written = static_cast<bool>(std::ofstream(mine) << getpid() << "\n");
+  int error = errno;
+  for (int attempt = 0; written && attempt < 2; ++attempt) {
+    if (link(mine.c_str(), path_.c_str()) == 0) {
+      std::remove(mine.c_str());
       return;
     }
-    if (errno != EEXIST) break;
-    if (const long owner = live_lock_owner(path_))
+    error = errno;
+    if (error != EEXIST) break;
+    if (const long owner = live_lock_owner(path_)) {
+      std::remove(mine.c_str());
       throw std::runtime_error(run + ": another fsiv (pid " + std::to_string(owner) + ") " + run_locked_phrase +
                                "; wait for it, or give another --out");
+    }
     std::remove(path_.c_str());  // its writer has died (killed): take the lock over
   }
-  throw std::runtime_error("cannot create " + path_ + ": " + std::strerror(errno));
+  std::remove(mine.c_str());
+  throw std::runtime_error("cannot create " + path_ + ": " + std::strerror(error));
 }
 
 RunWriter::Lock::~Lock() { std::remove(path_.c_str()); }
