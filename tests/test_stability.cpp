@@ -305,40 +305,57 @@ TEST_CASE("The droplet case without the sphere builds no solid", "[stability]") 
   CHECK(r.phase_s[static_cast<int>(Phase::interfaces)] > 0.0);
 }
 
+namespace {
+
+// The max water velocity over the droplet case, run to its end with one back-end.
+struct DropletCurve {
+  std::vector<double> t, umax;
+  double volume_change = 0;
+  bool completed = true;
+
+  // The largest max velocity within [t0, t1] and its time.
+  std::pair<double, double> peak(double t0, double t1) const {
+    std::pair<double, double> best{0.0, 0.0};
+    for (size_t k = 0; k < t.size(); ++k)
+      if (t[k] >= t0 && t[k] <= t1 && umax[k] > best.first) best = {umax[k], t[k]};
+    return best;
+  }
+};
+
+DropletCurve droplet_curve(const std::string& backend, const std::vector<std::string>& grid) {
+  std::vector<std::string> sets = grid;
+  sets.push_back("solid.backend=" + backend);
+  Scene sc = test::scene("droplet_pool_sphere", sets);
+  Simulation sim(sc, make_solid(sc));
+  DropletCurve c;
+  while (sim.time() < sc.t_end - 1e-9) {
+    StepRecord r;
+    try {
+      r = sim.step(sim.next_dt());
+    } catch (const std::exception& e) {  // a failed re-mesh, a non-finite solve
+      c.completed = false;
+      std::printf("droplet %s: stopped at t = %.2f us: %s\n", backend.c_str(), sim.time(), e.what());
+      break;
+    }
+    if (!std::isfinite(r.max_velocity) || r.max_velocity > 100) {
+      c.completed = false;
+      std::printf("droplet %s: stopped at t = %.2f us (max |u| = %.3g m/s)\n", backend.c_str(), r.t, r.max_velocity);
+      break;
+    }
+    c.t.push_back(r.t);
+    c.umax.push_back(r.max_velocity);
+    c.volume_change = std::max(c.volume_change, std::fabs(r.solid_at(SolidColumn::volume_change)));
+  }
+  return c;
+}
+
+}  // namespace
+
 TEST_CASE("The droplet case, coarse: both back-ends complete and their curves agree within 1 % before the pinch-off",
           "[stability][long]") {
   // dx = 1.6 um (50 x 125), eps = 3.2 um, to t = 70 us: the issue's coarse acceptance.
-  struct Curve {
-    std::vector<double> t, umax;
-    double volume_change = 0;
-    bool completed = true;
-  };
-  auto run = [](const std::string& backend) {
-    Scene sc = test::scene("droplet_pool_sphere", {"grid.nx=50", "grid.ny=125", "interface.half_width=3.2",
-                                                   "solid.backend=" + backend});
-    Simulation sim(sc, make_solid(sc));
-    Curve c;
-    while (sim.time() < sc.t_end - 1e-9) {
-      StepRecord r;
-      try {
-        r = sim.step(sim.next_dt());
-      } catch (const std::exception& e) {  // a failed re-mesh, a non-finite solve
-        c.completed = false;
-        std::printf("droplet %s: stopped at t = %.2f us: %s\n", backend.c_str(), sim.time(), e.what());
-        break;
-      }
-      if (!std::isfinite(r.max_velocity) || r.max_velocity > 100) {
-        c.completed = false;
-        std::printf("droplet %s: stopped at t = %.2f us (max |u| = %.3g m/s)\n", backend.c_str(), r.t, r.max_velocity);
-        break;
-      }
-      c.t.push_back(r.t);
-      c.umax.push_back(r.max_velocity);
-      c.volume_change = std::max(c.volume_change, std::fabs(r.solid_at(SolidColumn::volume_change)));
-    }
-    return c;
-  };
-  Curve sls = run("sls"), zfm = run("zfm");
+  const std::vector<std::string> coarse{"grid.nx=50", "grid.ny=125", "interface.half_width=3.2"};
+  DropletCurve sls = droplet_curve("sls", coarse), zfm = droplet_curve("zfm", coarse);
   // Up to 55 us, before the pinch-off, the gap measures how the two solids differ (0.3 to
   // 0.5 % at time.cfl 1 down to 0.125). At about 58 us the draining neck pinches off onto
   // the sphere's top, and the max velocity's spikes there move with the time step by as
@@ -368,4 +385,26 @@ TEST_CASE("The droplet case, coarse: both back-ends complete and their curves ag
   CHECK(sls.volume_change < 1e-2);
   CHECK(zfm.volume_change < 1e-2);
   CHECK(worst_before <= 0.01);
+}
+
+TEST_CASE("The droplet case at dx = 0.8 um: the pinch-off's two velocity peaks agree within 1 %", "[stability][long]") {
+  // 100 x 250, eps = 1.6 um, to t = 70 us; about 25 minutes a back-end. The draining neck
+  // pinches off onto the sphere at about 58 us and again at about 63 us (data/README.md);
+  // each pinch-off drives the max water velocity to a peak, 15 and 21.5 m/s.
+  const std::vector<std::string> fine{"grid.nx=100", "grid.ny=250", "interface.half_width=1.6"};
+  DropletCurve sls = droplet_curve("sls", fine), zfm = droplet_curve("zfm", fine);
+  CHECK(sls.completed);
+  CHECK(zfm.completed);
+  CHECK(sls.volume_change < 1e-2);
+  CHECK(zfm.volume_change < 1e-2);
+  for (auto [t0, t1] : {std::pair{56.0, 59.5}, std::pair{61.5, 65.0}}) {
+    auto [us, ts] = sls.peak(t0, t1);
+    auto [uz, tz] = zfm.peak(t0, t1);
+    const double gap = std::fabs(us - uz) / std::max(us, uz);
+    std::printf("droplet, dx = 0.8 um, peak in [%.1f, %.1f] us: SLS %.3f m/s at %.2f, ZFM %.3f at %.2f: %.2f %% apart "
+                "(sphere volume change SLS %.2e, ZFM %.2e)\n",
+                t0, t1, us, ts, uz, tz, 100 * gap, sls.volume_change, zfm.volume_change);
+    CHECK(us > 10.0);  // a pinch-off peak, not the drop's 4 m/s before it
+    CHECK(gap <= 0.01);
+  }
 }
