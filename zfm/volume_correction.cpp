@@ -37,54 +37,86 @@ double reference_volume(const TriangleMesh& m, size_t e, bool axisymmetric) {
   return axisymmetric ? area * (m.X[t[0]].x() + m.X[t[1]].x() + m.X[t[2]].x()) / 3.0 : area;
 }
 
-/// The residuals r and (when `entries`) their gradients over the free coordinates.
-double residuals(const TriangleMesh& m, bool axisymmetric, VolumeMeasure measure, const std::vector<int>* dof,
-                 Eigen::VectorXd& r, std::vector<Eigen::Triplet<double, int>>* entries) {
-  const bool nodal = measure == VolumeMeasure::nodal;
-  const size_t rows = nodal ? m.nodes() : m.elements();
-  std::vector<double> v(rows, 0.0), v0(rows, 0.0);
-  std::vector<std::array<double, 6>> grads(entries ? m.elements() : 0);
-  for (size_t e = 0; e < m.elements(); ++e) {
-    double ve = element_volume(m, e, axisymmetric, entries ? &grads[e] : nullptr),
-           v0e = reference_volume(m, e, axisymmetric);
-    if (nodal)
-      for (int n : m.tri[e]) {
-        v[n] += ve / 3;
-        v0[n] += v0e / 3;
-      }
-    else {
-      v[e] = ve;
-      v0[e] = v0e;
-    }
-  }
-  r.resize(static_cast<Eigen::Index>(rows));
+/// The residuals r_k = (V_k - V0_k) / sqrt(V0_k) of a mesh, k over elements or node
+/// patches. The reference volumes V0_k depend on X alone, so they are computed once (by
+/// `plan`) and kept with the buffers for V_k and the elements' gradients: recomputing
+/// them, and allocating, was most of the residuals' cost (a fifth of the correction's).
+/// Each sum is taken in the same order as a fresh evaluation, so the figures are the
+/// same to the bit.
+struct ResidualRows {
+  VolumeMeasure measure = VolumeMeasure::nodal;
+  bool axisymmetric = false;
+  std::vector<double> v0, sqrt_v0, v;
+  std::vector<std::array<double, 6>> grads;
   double total = 0;
-  for (size_t k = 0; k < rows; ++k) {
-    r(static_cast<Eigen::Index>(k)) = v0[k] > 0 ? (v[k] - v0[k]) / std::sqrt(v0[k]) : 0.0;
-    total += v0[k];
+
+  void plan(const TriangleMesh& m, bool axi, VolumeMeasure how) {
+    measure = how;
+    axisymmetric = axi;
+    const bool nodal = measure == VolumeMeasure::nodal;
+    v0.assign(nodal ? m.nodes() : m.elements(), 0.0);
+    for (size_t e = 0; e < m.elements(); ++e) {
+      const double v0e = reference_volume(m, e, axisymmetric);
+      if (nodal)
+        for (int n : m.tri[e]) v0[n] += v0e / 3;
+      else
+        v0[e] = v0e;
+    }
+    sqrt_v0.resize(v0.size());
+    total = 0;
+    for (size_t k = 0; k < v0.size(); ++k) {
+      sqrt_v0[k] = v0[k] > 0 ? std::sqrt(v0[k]) : 0.0;
+      total += v0[k];
+    }
+    v.resize(v0.size());
+    grads.resize(m.elements());
   }
-  if (entries)
+
+  /// r, and the elements' volume gradients when `with_gradients`.
+  void evaluate(const TriangleMesh& m, Eigen::VectorXd& r, bool with_gradients) {
+    const bool nodal = measure == VolumeMeasure::nodal;
+    std::fill(v.begin(), v.end(), 0.0);
+    for (size_t e = 0; e < m.elements(); ++e) {
+      const double ve = element_volume(m, e, axisymmetric, with_gradients ? &grads[e] : nullptr);
+      if (nodal)
+        for (int n : m.tri[e]) v[n] += ve / 3;
+      else
+        v[e] = ve;
+    }
+    r.resize(static_cast<Eigen::Index>(v.size()));
+    for (size_t k = 0; k < v.size(); ++k) r(static_cast<Eigen::Index>(k)) = v0[k] > 0 ? (v[k] - v0[k]) / sqrt_v0[k] : 0.0;
+  }
+
+  double error(const Eigen::VectorXd& r) const { return total > 0 ? std::sqrt(r.squaredNorm() / total) : 0.0; }
+
+  /// Visits the gradient entries (row, free coordinate, value) of the last evaluation
+  /// with gradients, always in the same order.
+  template <class Visit>
+  void for_each_gradient_entry(const TriangleMesh& m, const std::vector<int>& dof, Visit&& visit) const {
+    const bool nodal = measure == VolumeMeasure::nodal;
     for (size_t e = 0; e < m.elements(); ++e)
       for (int k = 0; k < 3; ++k)
         for (int c = 0; c < 2; ++c) {
-          int d = (*dof)[2 * m.tri[e][k] + c];
+          const int d = dof[2 * m.tri[e][k] + c];
           if (d < 0) continue;
           if (nodal) {
             for (int n : m.tri[e])
-              if (v0[n] > 0) entries->emplace_back(n, d, grads[e][2 * k + c] / 3 / std::sqrt(v0[n]));
+              if (v0[n] > 0) visit(n, d, grads[e][2 * k + c] / 3 / sqrt_v0[n]);
           } else {
-            entries->emplace_back(static_cast<int>(e), d, grads[e][2 * k + c] / std::sqrt(v0[e]));
+            visit(static_cast<int>(e), d, grads[e][2 * k + c] / sqrt_v0[e]);
           }
         }
-  return total;
-}
+  }
+};
 
 }  // namespace
 
 double volume_error(const TriangleMesh& m, bool axisymmetric, VolumeMeasure measure) {
+  ResidualRows rows;
+  rows.plan(m, axisymmetric, measure);
   Eigen::VectorXd r;
-  double total = residuals(m, axisymmetric, measure, nullptr, r, nullptr);
-  return total > 0 ? std::sqrt(r.squaredNorm() / total) : 0.0;
+  rows.evaluate(m, r, false);
+  return rows.error(r);
 }
 
 struct VolumeCorrector::Factor {
@@ -95,12 +127,16 @@ struct VolumeCorrector::Factor {
   // product or an allocation (a product and its allocations took 150 ms a step at 201^2).
   Sparse M;
   std::vector<int> landing, diagonal;
-  // G the same way: where each gradient entry of `residuals` lands in G's values.
+  // G the same way: where each gradient entry lands in G's values, planned for the
+  // free coordinates `g_dof`.
   Sparse G;
-  std::vector<int> g_landing;
+  std::vector<int> g_landing, g_dof;
+  // The residuals with the reference volumes of the mesh since the last reset: the
+  // reference positions X stay as they are until a re-mesh, which resets.
+  ResidualRows rows;
+  bool rows_planned = false;
   // The last step's first solution: the next step's first guess.
   Eigen::VectorXd last_y;
-  std::vector<Eigen::Triplet<double, int>> entries;
   Eigen::Index g_nonzeros = -1;
   size_t elements = 0;
   int dofs = 0;
@@ -124,17 +160,27 @@ VolumeCorrectionReport correct_volume(TriangleMesh& m, const std::vector<std::ar
 VolumeCorrectionReport VolumeCorrector::correct(TriangleMesh& m, const std::vector<std::array<bool, 2>>& fixed,
                                                 bool axisymmetric, double tolerance, int max_iterations) {
   VolumeCorrectionReport rep;
-  rep.initial_error = rep.final_error = volume_error(m, axisymmetric, measure_);
   // Free coordinates, numbered.
   std::vector<int> dof(2 * m.nodes(), -1);
   int ndof = 0;
   for (size_t n = 0; n < m.nodes(); ++n)
     for (int c = 0; c < 2; ++c)
       if (!fixed[n][c]) dof[2 * n + c] = ndof++;
-  if (ndof == 0) return rep;
+  if (ndof == 0) {
+    rep.initial_error = rep.final_error = volume_error(m, axisymmetric, measure_);
+    return rep;
+  }
   const std::vector<Point2> start = m.x;
 
   if (factor_->elements != m.elements() || factor_->dofs != ndof) reset();
+  ResidualRows& rows = factor_->rows;
+  if (!factor_->rows_planned) {
+    rows.plan(m, axisymmetric, measure_);
+    factor_->rows_planned = true;
+  }
+  Eigen::VectorXd r;
+  rows.evaluate(m, r, false);
+  rep.initial_error = rep.final_error = rows.error(r);
   factor_->elements = m.elements();
   factor_->dofs = ndof;
   auto& llt = factor_->llt;
@@ -160,9 +206,9 @@ VolumeCorrectionReport VolumeCorrector::correct(TriangleMesh& m, const std::vect
     if (at == last || *at != row) throw std::logic_error("ZFM volume correction: an entry outside the planned pattern");
     return static_cast<int>(at - A.innerIndexPtr());
   };
-  auto plan_gradient = [&](const std::vector<Eigen::Triplet<double, int>>& entries, Eigen::Index rows) {
+  auto plan_gradient = [&](const std::vector<Eigen::Triplet<double, int>>& entries, Eigen::Index row_count) {
     Factor& f = *factor_;
-    f.G = Sparse(static_cast<int>(rows), ndof);
+    f.G = Sparse(static_cast<int>(row_count), ndof);
     f.G.setFromTriplets(entries.begin(), entries.end());
     f.G.makeCompressed();
     f.g_landing.resize(entries.size());
@@ -259,24 +305,28 @@ VolumeCorrectionReport VolumeCorrector::correct(TriangleMesh& m, const std::vect
   // iteration: the nodes have moved by about 1e-3 of a spacing, so each later iteration
   // gains about three digits) and solve to the same absolute residual. G's refill took
   // 16 ms of an iteration at 201^2. The first solve starts from the last step's solution.
-  Eigen::VectorXd r;
-  double target = 0, total = 0;
+  double target = 0;
   bool linearized = false;
   while (rep.final_error > tolerance && rep.iterations < max_iterations) {
     if (!linearized) {
-      std::vector<Eigen::Triplet<double, int>>& entries = factor_->entries;
-      entries.clear();
-      total = residuals(m, axisymmetric, measure_, &dof, r, &entries);
-      if (factor_->g_landing.size() != entries.size() || G.rows() != r.size()) plan_gradient(entries, r.size());
+      rows.evaluate(m, r, true);
+      if (factor_->g_dof != dof || G.rows() != r.size()) {
+        std::vector<Eigen::Triplet<double, int>> entries;
+        rows.for_each_gradient_entry(m, dof, [&](int row, int col, double v) { entries.emplace_back(row, col, v); });
+        plan_gradient(entries, r.size());
+        factor_->g_dof = dof;
+      }
       std::fill(G.valuePtr(), G.valuePtr() + G.nonZeros(), 0.0);
-      for (size_t k = 0; k < entries.size(); ++k) G.valuePtr()[factor_->g_landing[k]] += entries[k].value();
+      double* g = G.valuePtr();
+      const int* landing = factor_->g_landing.data();
+      rows.for_each_gradient_entry(m, dof, [&](int, int, double v) { g[*landing++] += v; });
       Eigen::VectorXd diag = Eigen::VectorXd::Zero(ndof);
       for (int c = 0; c < G.outerSize(); ++c)
         for (Sparse::InnerIterator it(G, c); it; ++it) diag(c) += it.value() * it.value();
       d_inv = diag.unaryExpr([](double v) { return v > 0 ? 1.0 / v : 0.0; });
       // An inexact Newton step (Eisenstat & Walker 1996): the linear residual need not
       // fall below a tenth of the tolerance, the nonlinear remainder is larger.
-      target = std::max(1e-12 * r.norm(), 0.1 * tolerance * std::sqrt(total));
+      target = std::max(1e-12 * r.norm(), 0.1 * tolerance * std::sqrt(rows.total));
       linearized = true;
     }
     const std::vector<Point2> before = m.x;
@@ -299,8 +349,8 @@ VolumeCorrectionReport VolumeCorrector::correct(TriangleMesh& m, const std::vect
       for (int c = 0; c < 2; ++c)
         if (int d = dof[2 * n + c]; d >= 0) m.x[n][c] += dx(d);
     Eigen::VectorXd r_after;
-    total = residuals(m, axisymmetric, measure_, nullptr, r_after, nullptr);
-    const double err = total > 0 ? std::sqrt(r_after.squaredNorm() / total) : 0.0;
+    rows.evaluate(m, r_after, false);
+    const double err = rows.error(r_after);
     ++rep.iterations;
     if (!(err < rep.final_error)) {  // no progress (at the least-squares minimum): undo
       m.x = before;
