@@ -154,32 +154,41 @@ void SlsSolid::signed_distance(CellField& phi_s) const {
 }
 
 void SlsSolid::fill_displacement_ghosts(CellField& xi, int component, const CellField& phi_s, bool linear) const {
-  // A solid attached to a no-slip wall does not move there: where the cell beside the
-  // wall is inside, or in the smeared band (phi_s < eps, where chi weighs its stress),
-  // xi = 0 on the wall (odd ghosts). At a moving wall the cells inside take zero-gradient
-  // ghosts, as any cell field. Counted as attached only where phi_s < 0 at a no-slip wall
-  // too, the cells of the band beside the side walls of the elastic-wall cavity took the
-  // extension's ghosts while the rows below them were attached, and the wall never came
-  // to rest: at 101^2 max |u| inside exceeded 1e-4 at 2716 of the steps after t = 20 and
-  // reached 0.275 at t = 50.1; with the band attached, at most 8.1e-6 after t = 40 and
-  // 6.4e-7 at t = 69.6, the paper's steady state. Beyond, xi is the extension, and the wall holds
-  // the fluid, not the solid: the ghosts continue it, linearly for the map's advection and
-  // its differences (`linear`), constant for the extension's upwind sweeps (a linear
-  // ghost there is read downwind wherever the normal points away from the wall, and the
-  // sweeps amplified it: the cavity with extend_from = "core" reached xi = 4e17 at the
-  // side wall in two steps). Odd there, a body's extension that reached a wall met a jump
-  // of 2 xi across it, which the map's upwind stencils carried in wherever the
-  // divergence-free fit let the extension's flux cross the wall (the elastic-wall cavity
-  // at 201^2 with eps = 6 dx blew up at the side wall at t = 16.55). On the axis the
-  // radial displacement is odd (xi_r = 0 there) and the axial one even. Elsewhere the
-  // boundary rule for cells (zero gradient, or periodic).
+  // A no-slip wall holds the solid attached to it: where the cell beside the wall is
+  // inside, or in the smeared band (phi_s < eps, where chi weighs its stress), xi = 0 on
+  // the wall (odd ghosts). Counted as attached only where phi_s < 0, the cells of the
+  // band beside the side walls of the elastic-wall cavity took the extension's ghosts
+  // while the rows below them were attached, and the wall never came to rest: at 101^2
+  // max |u| inside exceeded 1e-4 at 2716 of the steps after t = 20 and reached 0.275 at
+  // t = 50.1; with the band attached, at most 8.1e-6 after t = 40 and 6.4e-7 at t = 69.6,
+  // the paper's steady state.
+  //
+  // A moving wall holds no solid: a body slides along it, and the ghosts continue xi,
+  // inside as outside. With zero-gradient ghosts inside, the wall row's normal
+  // difference of xi halved each time a cell there crossed phi_s = 0, a jump in its
+  // stress at each crossing: a disk carried past the moving wall through half a cell,
+  // its top on the row's centres, grew a checkerboard there and blew up at t = 0.56
+  // without the volume correction. It now completes (disk_wall_gap.toml).
+  //
+  // Beyond the band at a no-slip wall, xi is the extension, and the wall holds the
+  // fluid, not the solid: the ghosts continue it there too. Continued linearly for the
+  // map's advection and its differences (`linear`), constant for the extension's upwind
+  // sweeps: a linear ghost there is read downwind wherever the normal points away from
+  // the wall, and the sweeps amplified it (the cavity with extend_from = "core" reached
+  // xi = 4e17 at the side wall in two steps). Odd there, a body's extension that reached
+  // a wall met a jump of 2 xi across it, which the map's upwind stencils carried in
+  // wherever the divergence-free fit let the extension's flux cross the wall (the
+  // elastic-wall cavity at 201^2 with eps = 6 dx blew up at the side wall at t = 16.55).
+  //
+  // On the axis the radial displacement is odd (xi_r = 0 there) and the axial one even.
+  // Elsewhere the boundary rule for cells (zero gradient, or periodic).
   if (component == 0) fill_odd_on_axis(xi);
   else bc_.fill_ghosts(xi);
   const int G = CellField::ghost;
   auto ghost = [&](Side side, double inner0, double inner1, double phi, int k) {
     const bool no_slip = bc_.side(side).kind == BoundaryKind::no_slip;
-    if (phi >= (no_slip ? eps_ : 0.0)) return linear ? inner0 + k * (inner0 - inner1) : inner0;
-    return no_slip ? -inner0 : inner0;
+    if (!no_slip || phi >= eps_) return linear ? inner0 + k * (inner0 - inner1) : inner0;
+    return -inner0;
   };
   auto wall = [&](Side side) {
     const BoundaryKind kind = bc_.side(side).kind;
