@@ -22,5 +22,5 @@ target_link_libraries(fsiv PRIVATE fsiv_cli)
 # (which the installed fsiv finds beside it), and the shipped scenes, gates and
 # reference data under PREFIX/share/fsiv/data.
 install(TARGETS fsiv RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(FILES report.py DESTINATION ${CMAKE_INSTALL_DATADIR}/fsiv)
+install(FILES report.py fsiv_results.py DESTINATION ${CMAKE_INSTALL_DATADIR}/fsiv)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/fsiv/data)

@@ -18,37 +18,13 @@ import sys
 import matplotlib
 
 matplotlib.use("Agg")
-import h5py  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from fsiv_results import RunFile  # noqa: E402
+
 COLOURS = {"sls": "tab:blue", "zfm": "tab:red", "none": "tab:gray"}
-
-
-def grid_of(f):
-    g = f["grid"]
-    return np.asarray(g["x_nodes"]), np.asarray(g["y_nodes"])
-
-
-def snapshot_near(f, t):
-    best, best_dt = None, None
-    for name, g in f["snapshots"].items():
-        dt = abs(g.attrs["time"] - t)
-        if best is None or dt < best_dt:
-            best, best_dt = g, dt
-    return best
-
-
-def good_until(f):
-    """The last time whose state is trusted: the end, or for a run that blew up the
-    last regular snapshot (the steps after it may already be diverging)."""
-    status = f.attrs.get("status", b"")
-    status = status.decode() if isinstance(status, bytes) else str(status)
-    if status != "blew_up":
-        return np.inf
-    snaps = f["snapshots"]
-    times = [snaps[k].attrs["time"] for k in snaps if not snaps[k].attrs.get("last_good", 0)]
-    return max(times) if times else np.inf
 
 
 # Line styles as well as colours: the two back-ends' curves often lie within a line's
@@ -65,12 +41,12 @@ def series_plot(runs, out):
              ("solid_elastic_energy", "elastic energy", "energy", 1.0)]
     fig, axes = plt.subplots(1, len(names), figsize=(3.4 * len(names), 3.2))
     for ax, (key, title, ylabel, scale) in zip(axes, names):
-        for backend, f in runs:
-            s = f["series"]
+        for backend, run in runs:
+            s = run.series
             if key in s:
-                t = s["t"][:]
-                keep = t <= good_until(f)
-                ax.plot(t[keep], scale * s[key][:][keep], label=backend, color=COLOURS.get(backend),
+                t = s["t"]
+                keep = t <= run.good_until()
+                ax.plot(t[keep], scale * s[key][keep], label=backend, color=COLOURS.get(backend),
                         linestyle=STYLES.get(backend, "-"))
         ax.set_xlabel("t")
         ax.set_ylabel(ylabel)
@@ -109,20 +85,19 @@ def overlay_plot(runs, times, out):
     n = len(times)
     fig, axes = plt.subplots(1, n, figsize=(4.2 * n, 4.2), squeeze=False)
     for ax, t in zip(axes[0], times):
-        for backend, f in runs:
-            snap = snapshot_near(f, t)
+        for backend, run in runs:
+            snap = run.snapshot_near(t)
             if snap is None or "solid_phi_s" not in snap:
                 continue
-            xn, yn = grid_of(f)
-            xc, yc = 0.5 * (xn[1:] + xn[:-1]), 0.5 * (yn[1:] + yn[:-1])
+            xc, yc = run.cell_centres()
             style = STYLES.get(backend, "-")
-            ax.contour(xc, yc, snap["solid_phi_s"][:], levels=[0.0], colors=COLOURS.get(backend), linewidths=1.2,
+            ax.contour(xc, yc, snap["solid_phi_s"], levels=[0.0], colors=COLOURS.get(backend), linewidths=1.2,
                        linestyles="dashed" if style == "--" else "solid")
             ax.plot([], [], color=COLOURS.get(backend), linestyle=style, label=backend)
             # the fluids' interfaces too (the droplet's drop and pool), dashed
             for name in snap:
                 if name.startswith("phi_"):
-                    ax.contour(xc, yc, snap[name][:], levels=[0.0], colors=COLOURS.get(backend),
+                    ax.contour(xc, yc, snap[name], levels=[0.0], colors=COLOURS.get(backend),
                                linewidths=0.8, linestyles="dashed")
         ax.set_aspect("equal")
         ax.set_xlabel("x")
@@ -204,7 +179,7 @@ def main(folder, chosen):
             p = c[key]["path"]
             if not os.path.isabs(p) and not os.path.exists(p):
                 p = os.path.join(folder, os.path.basename(p))
-            runs.append((c[key]["backend"], h5py.File(p, "r")))
+            runs.append((c[key]["backend"], RunFile(p)))
         series_plot(runs, os.path.join(folder, "series.png"))
         parts.append("<h2>Time series</h2><img src='series.png' alt='time series of both runs: max |u|, "
                      "solid volume change, max |u| inside the solid, kinetic and elastic energy'>")

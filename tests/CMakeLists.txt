@@ -75,3 +75,10 @@ add_test(NAME "install: find_package(fsiv) builds a downstream project that step
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/downstream/test_install.cmake)
 set_tests_properties("install: find_package(fsiv) builds a downstream project that steps a scene as fsiv run does"
                      PROPERTIES LABELS install)
+
+# compare/fsiv_results.py, the Python reader that report.py uses, against fsiv's own output.
+add_test(NAME "fsiv_results.py: series and snapshots as fsiv run and fsiv sample report them"
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_fsiv_results.py $<TARGET_FILE:fsiv>
+                 ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/scratch_fsiv_results)
+set_tests_properties("fsiv_results.py: series and snapshots as fsiv run and fsiv sample report them"
+                     PROPERTIES LABELS compare)

@@ -1,6 +1,7 @@
 # ctest -R install: installs this build into a scratch prefix, builds the downstream
 # project against it with find_package(fsiv), and checks that it steps the Couette scene
-# to the kinetic energy `fsiv run` prints, with each back-end.
+# to the kinetic energy `fsiv run` prints, with each back-end; then that the installed fsiv
+# pair writes its report.
 # Arguments: -DBUILD_DIR -DSOURCE_DIR -DWORK_DIR -DFSIV
 set(prefix ${WORK_DIR}/prefix)
 file(REMOVE_RECURSE ${WORK_DIR})
@@ -27,3 +28,9 @@ foreach(backend sls zfm)
   endif()
   message(STATUS "${backend}: kinetic energy ${downstream} from both")
 endforeach()
+# The installed fsiv draws its report with the installed report.py and fsiv_results.py.
+run(${prefix}/bin/fsiv pair ${scene} --set time.max_steps=20 --out ${WORK_DIR}/pair)
+if(NOT EXISTS ${WORK_DIR}/pair/report.html OR NOT EXISTS ${WORK_DIR}/pair/series.png)
+  message(FATAL_ERROR "the installed fsiv pair wrote no report in ${WORK_DIR}/pair")
+endif()
+message(STATUS "the installed fsiv pair wrote its report")
