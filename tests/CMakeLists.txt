@@ -82,3 +82,17 @@ add_test(NAME "fsiv_results.py: series and snapshots as fsiv run and fsiv sample
                  ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/scratch_fsiv_results)
 set_tests_properties("fsiv_results.py: series and snapshots as fsiv run and fsiv sample report them"
                      PROPERTIES LABELS compare)
+
+# The XDMF files in ParaView (skipped without pvpython; .ci/setup does not install it).
+find_program(PVPYTHON pvpython)
+set(paraview_test "paraview: every field of an SLS and a ZFM run loads, and solid_phi_s contours at 0")
+if(PVPYTHON)
+  add_test(NAME ${paraview_test}
+           COMMAND ${CMAKE_COMMAND} -DFSIV=$<TARGET_FILE:fsiv> -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/scratch_paraview -DPVPYTHON=${PVPYTHON}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/test_paraview.cmake)
+else()
+  add_test(NAME ${paraview_test}
+           COMMAND sh -c "echo 'pvpython not found (Debian: python3-paraview): the ParaView check is skipped'; exit 77")
+endif()
+set_tests_properties(${paraview_test} PROPERTIES LABELS paraview SKIP_RETURN_CODE 77)
