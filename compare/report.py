@@ -109,6 +109,60 @@ def overlay_plot(runs, times, out):
     plt.close(fig)
 
 
+def bilinear(xc, yc, field, px, py):
+    """A cell-centred field at points (px, py), bilinear, clamped to the centres' box."""
+    fx = np.clip((px - xc[0]) / (xc[1] - xc[0]), 0, len(xc) - 1.000001)
+    fy = np.clip((py - yc[0]) / (yc[1] - yc[0]), 0, len(yc) - 1.000001)
+    i, j = fx.astype(int), fy.astype(int)
+    a, b = fx - i, fy - j
+    return ((1 - a) * (1 - b) * field[j, i] + a * (1 - b) * field[j, i + 1] + (1 - a) * b * field[j + 1, i]
+            + a * b * field[j + 1, i + 1])
+
+
+def gap_plot(runs, times, out):
+    """Where the overlaid interfaces lie within a line's width: the second run's signed
+    distance (its solid_phi_s, bilinear) at the first run's zero contour, in grid
+    spacings, against the arc length along that contour; positive where the first
+    run's interface lies outside the second's solid."""
+    if len(runs) < 2:
+        return False
+    (name_a, a), (name_b, b) = runs[0], runs[1]
+    fig, ax = plt.subplots(figsize=(7, 3.4))
+    drawn = False
+    for t in times:
+        sa, sb = a.snapshot_near(t), b.snapshot_near(t)
+        if sa is None or sb is None or "solid_phi_s" not in sa or "solid_phi_s" not in sb:
+            continue
+        xc, yc = a.cell_centres()
+        dx = xc[1] - xc[0]
+        probe = plt.figure()
+        segments = probe.gca().contour(xc, yc, sa["solid_phi_s"], levels=[0.0]).allsegs[0]
+        plt.close(probe)
+        offset = 0.0
+        for k, seg in enumerate(segments):
+            if len(seg) < 2:
+                continue
+            arc = offset + np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(seg, axis=0).T))])
+            gap = bilinear(xc, yc, sb["solid_phi_s"], seg[:, 0], seg[:, 1]) / dx
+            ax.plot(arc, gap, color=plt.cm.viridis(times.index(t) / max(1, len(times) - 1)),
+                    label="t = %.4g" % t if k == 0 else None)
+            offset = arc[-1]
+            drawn = True
+    if not drawn:
+        plt.close(fig)
+        return False
+    ax.axhline(0.0, color="gray", lw=0.8)
+    ax.set_xlabel("arc length along the %s interface (scene length units)" % name_a)
+    ax.set_ylabel("%s's signed distance / dx" % name_b)
+    ax.set_title("%s's interface seen from %s's: positive outside %s's solid" % (name_a, name_b, name_b), fontsize=9)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out, dpi=100)
+    plt.close(fig)
+    return True
+
+
 def converge_plots(conv, out_h, out_cost):
     fig, ax = plt.subplots(figsize=(5, 4))
     fig2, ax2 = plt.subplots(figsize=(5, 4))
@@ -195,6 +249,10 @@ def main(folder, chosen):
             overlay_plot(runs, times, os.path.join(folder, "interfaces.png"))
             parts.append("<h2>Interfaces (zero contour of the solid's signed distance)</h2><img src='interfaces.png' "
                          "alt='the interfaces of both runs overlaid at %s'>" % ", ".join("t = %.4g" % t for t in times))
+            if gap_plot(runs, times, os.path.join(folder, "interface_gap.png")):
+                parts.append("<p>Their difference, magnified: the second run's signed distance along the first "
+                             "run's interface.</p><img src='interface_gap.png' alt='the signed distance of one "
+                             "run&#39;s interface from the other&#39;s, in grid spacings, along the interface'>")
     conv_path = os.path.join(folder, "converge.json")
     if os.path.exists(conv_path):
         with open(conv_path) as fh:
