@@ -22,6 +22,8 @@
 /// the second iteration keeps the first one's G (a chord step). While the mesh's
 /// topology and held nodes stay the same, G (and M, when it is factored) are refilled
 /// in place on their planned patterns, and the ordering and symbolic factor are kept.
+/// The reference volumes V0_k are kept too: they depend on X alone, so a caller that
+/// changes X (a re-mesh) calls reset().
 /// Per step on the cavity (bench_solid_step) this took the correction from 120 to 9.1
 /// ms at 101^2 and from 1051 to 54 ms at 201^2. The
 /// Levenberg term makes the step the
@@ -68,7 +70,8 @@ class VolumeCorrector {
   /// the error is below `tolerance`, stops decreasing, or `max_iterations` is reached.
   VolumeCorrectionReport correct(TriangleMesh& mesh, const std::vector<std::array<bool, 2>>& fixed, bool axisymmetric,
                                  double tolerance = 1e-12, int max_iterations = 10);
-  /// Forgets the symbolic factor (call after a re-mesh).
+  /// Forgets the symbolic factor and the reference volumes (call after a re-mesh, or
+  /// whenever the reference positions X change).
   void reset();
   /// Conjugate-gradient iterations preconditioned by the kept factor before M is
   /// factored afresh (volume_correction.cpp says why).
