@@ -77,6 +77,7 @@ set_tests_properties("install: find_package(fsiv) builds a downstream project th
                      PROPERTIES LABELS install)
 
 # compare/fsiv_results.py, the Python reader that report.py uses, against fsiv's own output.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME "fsiv_results.py: series and snapshots as fsiv run and fsiv sample report them"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_fsiv_results.py $<TARGET_FILE:fsiv>
                  ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/scratch_fsiv_results)
