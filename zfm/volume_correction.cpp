@@ -39,10 +39,11 @@ double reference_volume(const TriangleMesh& m, size_t e, bool axisymmetric) {
 
 /// The residuals r_k = (V_k - V0_k) / sqrt(V0_k) of a mesh, k over elements or node
 /// patches. The reference volumes V0_k depend on X alone, so they are computed once (by
-/// `plan`) and kept with the buffers for V_k and the elements' gradients: recomputing
-/// them, and allocating, was most of the residuals' cost (a fifth of the correction's).
-/// Each sum is taken in the same order as a fresh evaluation, so the figures are the
-/// same to the bit.
+/// `plan`) and kept with the buffers for V_k and the elements' gradients, and the
+/// gradient entries go straight into G's values: recomputing, allocating and the
+/// triplets were a sixth of the correction's instructions (callgrind, the cavity at
+/// 101²; its time is the factor's solves). Each sum is taken in the same order as a
+/// fresh evaluation, so the figures are the same to the bit.
 struct ResidualRows {
   VolumeMeasure measure = VolumeMeasure::nodal;
   bool axisymmetric = false;
