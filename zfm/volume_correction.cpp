@@ -42,7 +42,7 @@ double reference_volume(const TriangleMesh& m, size_t e, bool axisymmetric) {
 /// `plan`) and kept with the buffers for V_k and the elements' gradients, and the
 /// gradient entries go straight into G's values: recomputing, allocating and the
 /// triplets were a sixth of the correction's instructions (callgrind, the cavity at
-/// 101²; its time is the factor's solves). Each sum is taken in the same order as a
+/// 101^2; its time is the factor's solves). Each sum is taken in the same order as a
 /// fresh evaluation, so the figures are the same to the bit.
 struct ResidualRows {
   VolumeMeasure measure = VolumeMeasure::nodal;
