@@ -129,7 +129,7 @@ def gap_plot(runs, times, out):
     (name_a, a), (name_b, b) = runs[0], runs[1]
     fig, ax = plt.subplots(figsize=(7, 3.4))
     drawn = False
-    for t in times:
+    for n, t in enumerate(times):
         sa, sb = a.snapshot_near(t), b.snapshot_near(t)
         if sa is None or sb is None or "solid_phi_s" not in sa or "solid_phi_s" not in sb:
             continue
@@ -144,7 +144,7 @@ def gap_plot(runs, times, out):
                 continue
             arc = offset + np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(seg, axis=0).T))])
             gap = bilinear(xc, yc, sb["solid_phi_s"], seg[:, 0], seg[:, 1]) / dx
-            ax.plot(arc, gap, color=plt.cm.viridis(times.index(t) / max(1, len(times) - 1)),
+            ax.plot(arc, gap, color=plt.cm.viridis(n / max(1, len(times) - 1)),
                     label="t = %.4g" % t if k == 0 else None)
             offset = arc[-1]
             drawn = True
