@@ -12,6 +12,7 @@
 #include "cli.hpp"
 #include "cli_commands.hpp"
 #include "line_sample.hpp"
+#include "process_pool.hpp"
 #include "run_comparison.hpp"
 #include "study_runs.hpp"
 #include "scene.hpp"
@@ -124,12 +125,20 @@ int make_report(const std::string& dir, bool quiet, const std::vector<double>& o
               << " is missing: reinstall fsiv, or point FSIV_REPORT_SCRIPT at compare/report.py\n";
     return exit_bad_input;
   }
-  std::string cmd = python + " '" + script + "' '" + dir + "'";
-  for (double t : overlay_times) cmd += fmt::format(" {:.17g}", t);
-  if (quiet) cmd += " > /dev/null";
-  int rc = std::system(cmd.c_str());
+  Job job;
+  job.argv = {python, script, dir};
+  for (double t : overlay_times) job.argv.push_back(fmt::format("{:.17g}", t));
+  if (quiet) job.stdout_path = "/dev/null";
+  int rc = 0;
+  try {
+    rc = run_jobs({job}, 1).front().exit_code;
+  } catch (const std::runtime_error& e) {  // not started
+    std::cerr << "error: " << e.what() << " (the report's Python: set FSIV_PYTHON to python3)\n";
+    return exit_bad_input;
+  }
   if (rc != 0) {
-    std::cerr << "error: the report script failed (" << cmd << "); it needs python3-matplotlib and python3-h5py\n";
+    std::cerr << "error: the report script failed (" << python << " " << script << " " << dir << ", exit " << rc
+              << "); it needs python3-matplotlib and python3-h5py\n";
     return exit_bad_input;
   }
   return exit_ok;

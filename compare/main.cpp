@@ -19,9 +19,12 @@ int main(int argc, char** argv) {
   // The kernels' threads must sleep while they wait, or runs side by side slow each
   // other several times over (common/parallel.hpp). OpenMP reads its wait policy once,
   // when it loads, so fsiv sets it and starts itself again; a policy the environment
-  // already gives is kept.
-  if (!std::getenv("OMP_WAIT_POLICY")) {
-    setenv("OMP_WAIT_POLICY", "passive", 1);
+  // already gives is kept. SIGINT and SIGTERM are blocked first, so that the threads
+  // libraries start before main block them too (stop_request.hpp).
+  const bool policy_given = std::getenv("OMP_WAIT_POLICY") != nullptr;
+  if (!policy_given || !fsiv::stop_signals_blocked()) {
+    if (!policy_given) setenv("OMP_WAIT_POLICY", "passive", 1);
+    fsiv::block_stop_signals();
     execv("/proc/self/exe", argv);  // returns only on failure: then run as we are
   }
   fsiv::install_stop_handlers();

@@ -1,8 +1,8 @@
 #pragma once
 /// \file process_pool.hpp
-/// Runs `fsiv` child processes, a few at a time (fsiv pair, fsiv converge): runs in
-/// parallel come from processes, each solver single-threaded (spd_solver.cpp), so two
-/// cores run two scenes at once without sharing any state.
+/// Runs child processes, a few at a time: `fsiv run` for fsiv pair, converge and gate,
+/// and the report script. Runs in parallel come from processes, so two cores run two
+/// scenes at once without sharing any state.
 #include <string>
 #include <vector>
 
@@ -10,7 +10,7 @@ namespace fsiv {
 
 struct Job {
   std::vector<std::string> argv;  ///< argv[0] is the program
-  std::string stdout_path, stderr_path;
+  std::string stdout_path, stderr_path;  ///< empty: this process's own
 };
 
 struct JobResult {

@@ -3,12 +3,15 @@
 // progress, keep the state reached in a complete run file with status "interrupted",
 // exit with 128 + the signal, and leave no child behind. A second signal, or SIGKILL,
 // ends the run at once; its RUN.h5.partial must still open. Two runs on one output path
-// must not both write it.
+// must not both write it. Every thread of fsiv but one blocks both signals, so that no
+// library's handler takes them (METIS swaps SIGTERM's around each ordering), and the
+// programs fsiv starts block neither.
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -17,6 +20,7 @@
 
 #include "catch.hpp"
 #include "run_file.hpp"
+#include "stop_request.hpp"
 #include "test_support.hpp"
 
 namespace fsiv {
@@ -55,6 +59,27 @@ void check_interrupted(const std::string& path, const std::string& signal) {
 }
 
 std::string cavity_51() { return test::scene_path("cavity_elastic_wall"); }
+
+/// The signals blocked, as /proc's SigBlk line of STATUS gives them (hexadecimal).
+unsigned long long blocked_mask(const std::string& status) {
+  std::ifstream in(status);
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("SigBlk:", 0) == 0) return std::stoull(line.substr(7), nullptr, 16);
+  FAIL("no SigBlk line in " << status);
+  return 0;
+}
+
+bool blocks_stop_signals(unsigned long long mask) {
+  return (mask >> (SIGINT - 1) & 1) && (mask >> (SIGTERM - 1) & 1);
+}
+
+std::string first_line(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  return line;
+}
 
 }  // namespace
 
@@ -136,6 +161,50 @@ TEST_CASE("Two runs given one --out: the second is refused and the first's file 
   CHECK(WEXITSTATUS(status) == 0);
   CHECK(RunFile(out).attribute("status") == "completed");
   CHECK_FALSE(std::filesystem::exists(out + ".lock"));
+}
+
+TEST_CASE("Every thread of a running fsiv but its signal thread blocks SIGINT and SIGTERM, and a program it starts "
+          "blocks neither") {
+  const std::string dir = test::scratch_dir("stop_mask"), out = dir + "/run.h5";
+  // ZFM: CHOLMOD orders its matrices with METIS, whose GKlib installs a SIGTERM handler
+  // of its own around each ordering; the OpenMP and OpenBLAS threads are there too.
+  pid_t pid = start_fsiv({"run", cavity_51(), "--set", "grid.nx=51", "--set", "grid.ny=51", "--solid", "zfm",
+                          "--out", out, "--threads", "2"},
+                         dir);
+  wait_for(out + ".partial", 0.5);
+  int signal_threads = 0, others = 0;
+  for (const auto& task : std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/task")) {
+    const std::string name = first_line(task.path() / "comm");
+    INFO("thread " << task.path().filename().string() << " (" << name << ")");
+    if (name == stop_thread_name) {
+      ++signal_threads;
+    } else {
+      ++others;
+      CHECK(blocks_stop_signals(blocked_mask((task.path() / "status").string())));
+    }
+  }
+  CHECK(signal_threads == 1);
+  CHECK(others >= 2);
+  kill(pid, SIGTERM);
+  int status = wait_exit(pid);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 143);
+  check_interrupted(out, "SIGTERM");
+  // fsiv report starts its Python; a stand-in records the mask it was given.
+  const std::string python = dir + "/python";
+  {
+    std::ofstream script(python);
+    script << "#!/bin/sh\ngrep SigBlk /proc/self/status > \"$2/mask.txt\"\n";
+  }
+  std::filesystem::permissions(python, std::filesystem::perms::owner_all);
+  setenv("FSIV_PYTHON", python.c_str(), 1);
+  status = wait_exit(start_fsiv({"report", dir}, dir));
+  unsetenv("FSIV_PYTHON");
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 0);
+  const std::string mask = dir + "/mask.txt";
+  REQUIRE(std::filesystem::exists(mask));
+  CHECK(blocked_mask(mask) == 0);
 }
 
 TEST_CASE("fsiv pair forwards SIGTERM to its runs, waits for them, and leaves no child") {
