@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "advection_kernels.hpp"
+#include "restart_state.hpp"
 
 namespace fsiv {
 
@@ -16,6 +17,16 @@ void ExtrapolatedAdvection::subtract(const VelocityField& vel, VelocityField& ac
     for (int i = 0; i < vel.v.ni(); ++i) accel.v(i, j) -= have_prev_ ? 1.5 * now_.v(i, j) - 0.5 * prev_.v(i, j) : now_.v(i, j);
   std::swap(now_, prev_);
   have_prev_ = true;
+}
+
+void ExtrapolatedAdvection::write_state(Hdf5Group& state) const {
+  state.set_attribute("advection_have_previous", have_prev_ ? 1.0 : 0.0);
+  if (have_prev_) write_state_field(state, "advection_previous", prev_);
+}
+
+void ExtrapolatedAdvection::read_state(const Hdf5Group& state) {
+  have_prev_ = read_state_number(state, "advection_have_previous") != 0.0;
+  if (have_prev_) read_state_field(state, "advection_previous", prev_);
 }
 
 void MusclAdvection::advective_term(const VelocityField& vel, VelocityField& n) const {

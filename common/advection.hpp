@@ -16,6 +16,7 @@
 #include <string>
 
 #include "boundary.hpp"
+#include "hdf5_file.hpp"
 
 namespace fsiv {
 
@@ -47,6 +48,9 @@ class ExtrapolatedAdvection {
   ExtrapolatedAdvection(const Grid& grid, const MomentumAdvection& advection)
       : advection_(advection), now_(grid), prev_(grid) {}
   void subtract(const VelocityField& vel, VelocityField& accel);
+  /// The last step's term N(u^n), which the next step extrapolates from (a restart).
+  void write_state(Hdf5Group& state) const;
+  void read_state(const Hdf5Group& state);
 
  private:
   const MomentumAdvection& advection_;

@@ -11,6 +11,7 @@
 ///   NodeField   i in [0, nx],  j in [0, ny]
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
 #include "grid.hpp"
@@ -56,6 +57,14 @@ class StaggeredField {
         m = std::max(m, a);
       }
     return m;
+  }
+
+  /// Every value, ghosts included, row-major with j slowest (a restart's state).
+  const std::vector<double>& storage() const { return data_; }
+  /// Replaces every value; `values` must have storage()'s size.
+  void set_storage(const std::vector<double>& values) {
+    if (values.size() != data_.size()) throw std::invalid_argument("a field of another size");
+    data_ = values;
   }
 
   /// Interior values, row-major with j slowest: the layout written to HDF5.

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "restart_state.hpp"
+
 namespace fsiv {
 
 double smoothed_heaviside(double phi, double eps) {
@@ -145,6 +147,27 @@ std::unique_ptr<FluidModel> make_fluid_model(const Scene& scene, const BoundaryC
                                        InterfaceSettings{scene.interface_half_width, scene.reinit_every,
                                                          scene.reinit_iterations, scene.subcell_fix,
                                                          scene.reinit_tolerance, scene.curvature == "zero_contour"});
+}
+
+void FluidLayers::write_state(Hdf5Group& state) const {
+  Hdf5Group g = state.create_group("fluid");
+  for (size_t k = 0; k < phi_.size(); ++k) {
+    write_state_field(g, "phi_" + std::to_string(k), phi_[k]);
+    write_state_field(g, "phi_old_" + std::to_string(k), phi_old_[k]);
+  }
+  g.set_attribute("steps", static_cast<double>(steps_));
+  g.set_attribute("reinitializations", static_cast<double>(reinitializations_));
+}
+
+void FluidLayers::read_state(const Hdf5Group& state) {
+  if (!state.has("fluid")) throw RestartError("the restart state has no fluid interfaces: it is of another scene");
+  Hdf5Group g = state.open_group("fluid");
+  for (size_t k = 0; k < phi_.size(); ++k) {
+    read_state_field(g, "phi_" + std::to_string(k), phi_[k]);
+    read_state_field(g, "phi_old_" + std::to_string(k), phi_old_[k]);
+  }
+  steps_ = static_cast<long>(read_state_number(g, "steps"));
+  reinitializations_ = static_cast<long>(read_state_number(g, "reinitializations"));
 }
 
 }  // namespace fsiv

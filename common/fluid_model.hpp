@@ -56,6 +56,9 @@ class FluidModel {
   virtual std::vector<std::string> region_names() const = 0;
   virtual std::vector<double> region_volumes() const = 0;
   virtual void write(Hdf5Group& snapshot) const = 0;
+  /// The interfaces' state for a restart (restart_state.hpp); none for one fluid.
+  virtual void write_state(Hdf5Group&) const {}
+  virtual void read_state(const Hdf5Group&) {}
 };
 
 class SingleFluid final : public FluidModel {
@@ -107,6 +110,8 @@ class FluidLayers final : public FluidModel {
   std::vector<std::string> region_names() const override;
   std::vector<double> region_volumes() const override;
   void write(Hdf5Group& snapshot) const override;
+  void write_state(Hdf5Group& state) const override;
+  void read_state(const Hdf5Group& state) override;
 
   const CellField& level_set(size_t region) const { return phi_[region]; }
   const LevelSetTools& tools() const { return tools_; }

@@ -80,9 +80,15 @@ RunSummary run_simulation(Simulation& sim, const RunOptions& opt) {
   std::unique_ptr<RunWriter> writer;
   if (!opt.out_path.empty()) {
     writer = std::make_unique<RunWriter>(opt.out_path, sim);
+    if (!opt.continues.empty()) writer->continue_series(opt.continues);
     writer->write_snapshot(sim);
   }
-  double next_output = sc.output_interval > 0 ? sim.time() + sc.output_interval : sc.t_end;
+  // On the schedule t_start + k interval, also for a run continued from a restart.
+  double next_output = sc.t_end;
+  if (sc.output_interval > 0) {
+    const double k = std::floor((sim.time() - sc.t_start) / sc.output_interval + 1e-9);
+    next_output = sc.t_start + (k + 1) * sc.output_interval;
+  }
   VelocityField saved_vel = sim.velocity();
   CellField saved_p = sim.pressure();
   double saved_t = sim.time(), last_progress = -1.0;
@@ -161,6 +167,7 @@ RunSummary run_simulation(Simulation& sim, const RunOptions& opt) {
   sum.solid_volume_change = sim.solid().diagnostics(false).volume_change;
   sum.wall_s = elapsed();
   if (writer) {
+    if (stopped_well) writer->write_restart(sim);
     writer->finish(sum.status, sum.reason, sum.steps, sum.t, sum.wall_s);
     sum.out = writer->path();
   }

@@ -18,6 +18,9 @@ namespace fsiv {
 struct RunOptions {
   std::string out_path;        ///< "" writes no file
   bool progress = false;       ///< a progress line on stderr
+  /// The run file this run continues (fsiv run --restart): its series start the new
+  /// file's. The simulation's state was read from its /restart group.
+  std::string continues;
 };
 
 struct ReferenceResult {

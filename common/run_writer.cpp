@@ -8,6 +8,9 @@
 #include <cstring>
 #include <fstream>
 
+#include "hdf5_file.hpp"
+#include "restart_state.hpp"
+
 #ifndef FSIV_VERSION
 #define FSIV_VERSION "unknown"
 #endif
@@ -162,6 +165,23 @@ void RunWriter::append(const StepRecord& r) {
   row.insert(row.end(), r.solid.begin(), r.solid.end());
   row.resize(series_.size(), 0.0);
   for (size_t k = 0; k < row.size(); ++k) series_[k].push_back(row[k]);
+}
+
+void RunWriter::continue_series(const std::string& path) {
+  const Hdf5File before(path, Hdf5File::Mode::read);
+  if (!before.root().has("series")) throw RestartError(path + " has no series: it is not a finished run file");
+  const Hdf5Group series = before.root().open_group("series");
+  for (size_t k = 0; k < names_.size(); ++k) {
+    if (!series.has(names_[k])) throw RestartError(path + " has no series " + names_[k] + ": it is of another scene");
+    series_[k] = series.read(names_[k]);
+    if (series_[k].size() != series_[0].size()) throw RestartError(path + ": its series differ in length");
+  }
+}
+
+void RunWriter::write_restart(const Simulation& sim) {
+  Hdf5Group state = file_->root().create_group("restart");
+  sim.write_state(state);
+  file_->flush();
 }
 
 void RunWriter::finish(const std::string& status, const std::string& reason, long steps, double t, double wall_s) {

@@ -22,6 +22,9 @@
 ///                fluid model's fields (phi_<fluid>, contour_<fluid>: rows x, y with
 ///                a NaN row between polylines) and the solid back-end's own fields
 ///
+///   /restart     with status completed or interrupted: the state a run continues
+///                from (restart_state.hpp, fsiv run --restart)
+///
 /// The file is written as RUN.h5.partial and renamed to RUN.h5 by `finish`; if the
 /// writer is destroyed unfinished (an exception), the partial file is removed.
 #include <memory>
@@ -54,6 +57,11 @@ class RunWriter {
   void write_saved_snapshot(const Simulation& sim, const VelocityField& vel, const CellField& p,
                             double t, long step);
   void append(const StepRecord& record);
+  /// Starts the series with the run file `path`'s (the run this one continues); each of
+  /// this run's series must be there. Throws RestartError otherwise.
+  void continue_series(const std::string& path);
+  /// The simulation's state as /restart (Simulation::write_state); before finish.
+  void write_restart(const Simulation& sim);
   /// Writes the series and the status, closes, renames, writes the XDMF sidecar.
   void finish(const std::string& status, const std::string& reason, long steps, double t, double wall_s);
   const std::string& path() const { return path_; }

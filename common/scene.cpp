@@ -550,12 +550,8 @@ Scene parse_scene(const std::string& text, const std::string& name, const std::v
   return sc;
 }
 
-Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
-  std::ifstream in(path);
-  if (!in) throw SceneError(path, "cannot read the scene file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  Scene sc = parse_scene(ss.str(), path, overrides);
+Scene load_scene_text(const std::string& text, const std::string& path, const std::vector<std::string>& overrides) {
+  Scene sc = parse_scene(text, path, overrides);
   // Reference files are named relative to the repository data/ folder or the scene.
   for (auto& ref : sc.references) {
     if (!ref.file.empty() && ref.file[0] == '/') continue;
@@ -568,6 +564,14 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
     }
   }
   return sc;
+}
+
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path);
+  if (!in) throw SceneError(path, "cannot read the scene file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return load_scene_text(ss.str(), path, overrides);
 }
 
 }  // namespace fsiv

@@ -146,7 +146,12 @@ struct Scene {
 
 /// Reads `path`, applies `overrides` ("a.b=value"), validates. Throws SceneError.
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
-/// The same from TOML text; `name` stands for the file in messages.
+/// load_scene of TOML text that was read from `path` (a run file's stored scene):
+/// reference files are found relative to it.
+Scene load_scene_text(const std::string& text, const std::string& path,
+                      const std::vector<std::string>& overrides = {});
+/// Parses and validates TOML text (reference files as written); `name` stands for the
+/// file in messages.
 Scene parse_scene(const std::string& text, const std::string& name,
                   const std::vector<std::string>& overrides = {});
 

@@ -1,6 +1,7 @@
 #include "simulation.hpp"
 
 #include "level_set.hpp"
+#include "restart_state.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -122,6 +123,51 @@ Simulation::Simulation(const Scene& scene, std::unique_ptr<SolidModel> solid)
   ops_.layout().gather(accel_, F);
   project(F, 1.0, true, 0.0);
   strain_offset_now_ = ops_.strain_offset(t_, viscous_.form());
+}
+
+void Simulation::write_state(Hdf5Group& state) const {
+  state.set_attribute("t", t_);
+  state.set_attribute("steps", static_cast<double>(steps_));
+  state.set_attribute("dt_current", dt_current_);
+  write_state_field(state, "velocity", vel_);
+  write_state_field(state, "pressure", p_);
+  momentum_.write_state(state);
+  viscous_.write_state(state);
+  poisson_.write_state(state, "poisson");
+  fluid_->write_state(state);
+  Hdf5Group solid = state.create_group("solid");
+  solid.set_attribute("backend", solid_->name());
+  solid_->write_state(solid);
+}
+
+void Simulation::read_state(const Hdf5Group& state) {
+  if (!state.has("solid")) throw RestartError("the restart state has no solid group");
+  const Hdf5Group solid = state.open_group("solid");
+  if (solid.string_attribute("backend") != solid_->name())
+    throw RestartError("the restart state is of solid back-end " + solid.string_attribute("backend") +
+                       ", this scene's is " + solid_->name());
+  t_ = read_state_number(state, "t");
+  steps_ = static_cast<long>(read_state_number(state, "steps"));
+  dt_current_ = read_state_number(state, "dt_current");
+  read_state_field(state, "velocity", vel_);
+  read_state_field(state, "pressure", p_);
+  momentum_.read_state(state);
+  fluid_->read_state(state);
+  solid_->read_state(solid);
+  dt_terms_.reset();
+  if (prescribed()) {
+    set_prescribed_faces(t_);
+    update_face_masses();
+    return;
+  }
+  // What the last step left derived from this state: the properties at its midpoint
+  // (from phi^n and phi^{n-1}) and the walls' offset at t.
+  if (fluid_->properties_change()) update_properties();
+  strain_offset_now_ = ops_.strain_offset(t_, viscous_.form());
+  wall_term_.resize(0);
+  // The solvers as they were: the factors that precondition their next solves.
+  viscous_.read_state(state);
+  poisson_.read_state(state, "poisson");
 }
 
 void Simulation::update_face_masses() {

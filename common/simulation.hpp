@@ -101,6 +101,12 @@ class Simulation {
   double kinetic_energy() const;
   int factorizations() const { return viscous_.factorizations() + poisson_.factorizations(); }
   ViscousForm viscous_form() const { return viscous_.form(); }
+  /// The state a run continues from (restart_state.hpp): the flow, its history, the
+  /// interfaces and the solid, into the group `state`.
+  void write_state(Hdf5Group& state) const;
+  /// Replaces this simulation's state by one write_state wrote for the same scene (its
+  /// time, end and outputs may differ). Throws RestartError if a part is missing or misfit.
+  void read_state(const Hdf5Group& state);
 
 
  private:

@@ -114,6 +114,10 @@ class SolidModel {
   virtual std::vector<SnapshotMesh> snapshot_meshes() const { return {}; }
   /// Writes the back-end's own fields into a snapshot group.
   virtual void write(Hdf5Group& snapshot) const = 0;
+  /// Writes / reads back everything the next step reads beyond the scene
+  /// (restart_state.hpp); read_state throws RestartError on a missing or misfit part.
+  virtual void write_state(Hdf5Group& state) const = 0;
+  virtual void read_state(const Hdf5Group& state) = 0;
 };
 
 class NoSolid final : public SolidModel {
@@ -126,6 +130,8 @@ class NoSolid final : public SolidModel {
   void advance(const FluidState&, double) override {}
   SolidDiagnostics diagnostics(bool) const override { return {}; }
   void write(Hdf5Group&) const override {}
+  void write_state(Hdf5Group&) const override {}
+  void read_state(const Hdf5Group&) override {}
 };
 
 }  // namespace fsiv

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "restart_state.hpp"
+
 namespace fsiv {
 
 /// CHOLMOD's supernodal solves call BLAS on small blocks: OpenBLAS's worker threads
@@ -58,8 +60,44 @@ void SpdSolver::factor() {
   if (llt_.info() != Eigen::Success)
     throw std::runtime_error(name_ + ": CHOLMOD factorization failed (matrix not positive definite)");
   factored_diagonal_ = a_.diagonal();
+  factored_values_.assign(a_.valuePtr(), a_.valuePtr() + a_.nonZeros());
   factor_current_ = true;
   ++factorizations_;
+}
+
+void SpdSolver::write_state(Hdf5Group& state, const std::string& prefix) const {
+  state.set_attribute(prefix + "_analysed", analysed_ ? 1.0 : 0.0);
+  if (!analysed_) return;
+  state.set_attribute(prefix + "_rows", static_cast<double>(a_.rows()));
+  state.set_attribute(prefix + "_factor_current", factor_current_ ? 1.0 : 0.0);
+  state.set_attribute(prefix + "_solves_since_change", solves_since_change_);
+  state.write(prefix + "_outer", std::vector<int>(a_.outerIndexPtr(), a_.outerIndexPtr() + a_.outerSize() + 1));
+  state.write(prefix + "_inner", std::vector<int>(a_.innerIndexPtr(), a_.innerIndexPtr() + a_.nonZeros()));
+  state.write(prefix + "_values", std::vector<double>(a_.valuePtr(), a_.valuePtr() + a_.nonZeros()));
+  // A current factor is of these values: not stored twice.
+  if (!factor_current_) state.write(prefix + "_factored_values", factored_values_);
+}
+
+void SpdSolver::read_state(const Hdf5Group& state, const std::string& prefix) {
+  if (read_state_number(state, prefix + "_analysed") == 0.0) return;  // as fresh: set_matrix, then the first solve
+  const auto rows = static_cast<Eigen::Index>(read_state_number(state, prefix + "_rows"));
+  const bool current = read_state_number(state, prefix + "_factor_current") != 0.0;
+  const std::vector<double> outer = read_state_values(state, prefix + "_outer"),
+                            inner = read_state_values(state, prefix + "_inner"),
+                            values = read_state_values(state, prefix + "_values"),
+                            factored = current ? values : read_state_values(state, prefix + "_factored_values");
+  if (outer.size() != static_cast<size_t>(rows) + 1 || inner.size() != values.size() ||
+      factored.size() != values.size() || outer.back() != static_cast<double>(values.size()))
+    throw RestartError("the restart state's " + prefix + " is not a " + std::to_string(rows) + "-row CSC matrix");
+  std::vector<int> outer_i(outer.begin(), outer.end()), inner_i(inner.begin(), inner.end());
+  a_ = Eigen::Map<const SparseMatrix>(rows, rows, static_cast<Eigen::Index>(factored.size()), outer_i.data(),
+                                      inner_i.data(), factored.data());
+  analysed_ = false;
+  factor();
+  --factorizations_;  // made again, not a new one
+  std::copy(values.begin(), values.end(), a_.valuePtr());
+  factor_current_ = current;
+  solves_since_change_ = static_cast<int>(read_state_number(state, prefix + "_solves_since_change"));
 }
 
 SolveReport SpdSolver::solve(const Vector& b, Vector& x) {

@@ -15,7 +15,9 @@
 /// With constant coefficients this is one factorization per run.
 #include <Eigen/CholmodSupport>
 #include <string>
+#include <vector>
 
+#include "hdf5_file.hpp"
 #include "operators.hpp"
 
 namespace fsiv {
@@ -51,6 +53,11 @@ class SpdSolver {
 
   int factorizations() const { return factorizations_; }
   const SparseMatrix& matrix() const { return a_; }
+  /// Its state for a restart (restart_state.hpp), as datasets PREFIX_*: the matrix, the
+  /// values its factor was made from (read_state factors them again, to the same bits:
+  /// the next solves are preconditioned as they would have been) and the counters.
+  void write_state(Hdf5Group& state, const std::string& prefix) const;
+  void read_state(const Hdf5Group& state, const std::string& prefix);
 
  private:
   void factor();
@@ -61,6 +68,7 @@ class SpdSolver {
   int solves_since_change_ = 0;
   SparseMatrix a_;
   Vector factored_diagonal_;  ///< diagonal of the matrix the factor belongs to
+  std::vector<double> factored_values_;  ///< all its values (a restart makes the factor again)
   Eigen::CholmodSupernodalLLT<SparseMatrix> llt_;
   bool analysed_ = false, factor_current_ = false;
   int factorizations_ = 0;

@@ -2,6 +2,8 @@
 
 #include <utility>
 
+#include "restart_state.hpp"
+
 namespace fsiv {
 
 void ViscousSolve::set_operator(SparseMatrix k) {
@@ -29,6 +31,20 @@ int ViscousSolve::solve(const Vector& rho_m, double dt, double theta, const Vect
   iterations += v_block_.solve(rhs.tail(nv), vv).iterations;
   U << uu, vv;
   return iterations;
+}
+
+void ViscousSolve::write_state(Hdf5Group& state) const {
+  state.set_attribute("viscous_matrix_dt", matrix_dt_);
+  state.set_attribute("viscous_matrix_theta", matrix_theta_);
+  coupled_.write_state(state, "viscous");
+  v_block_.write_state(state, "viscous_v");
+}
+
+void ViscousSolve::read_state(const Hdf5Group& state) {
+  matrix_dt_ = read_state_number(state, "viscous_matrix_dt");
+  matrix_theta_ = read_state_number(state, "viscous_matrix_theta");
+  coupled_.read_state(state, "viscous");
+  v_block_.read_state(state, "viscous_v");
 }
 
 }  // namespace fsiv

@@ -26,6 +26,9 @@ class ViscousSolve {
   /// iterations of the solves (0 for direct ones).
   int solve(const Vector& rho_m, double dt, double theta, const Vector& rhs, Vector& U);
   int factorizations() const { return coupled_.factorizations() + v_block_.factorizations(); }
+  /// The solvers' state and the dt and theta their matrices are of (a restart).
+  void write_state(Hdf5Group& state) const;
+  void read_state(const Hdf5Group& state);
 
  private:
   ViscousForm form_;

@@ -10,6 +10,7 @@
 #include "divergence_free_band.hpp"
 #include "fluid_model.hpp"
 #include "parallel.hpp"
+#include "restart_state.hpp"
 #include "phase_timer.hpp"
 
 namespace fsiv {
@@ -504,6 +505,31 @@ void SlsSolid::write(Hdf5Group& snapshot) const {
     snapshot.write("sls_" + b.spec.name + "_X", X, dims);
     snapshot.write("sls_" + b.spec.name + "_Y", Y, dims);
     snapshot.write("sls_" + b.spec.name + "_phi_s", b.phi_s.interior(), dims);
+  }
+}
+
+void SlsSolid::write_state(Hdf5Group& state) const {
+  state.set_attribute("max_velocity_inside", max_velocity_inside_);
+  for (const Body& b : bodies_) {
+    Hdf5Group g = state.create_group(b.spec.name);
+    write_state_field(g, "xi_x", b.xi_x);
+    write_state_field(g, "xi_y", b.xi_y);
+    write_state_field(g, "phi_s", b.phi_s);
+    g.set_attribute("volume0", b.volume0);
+  }
+}
+
+void SlsSolid::read_state(const Hdf5Group& state) {
+  max_velocity_inside_ = read_state_number(state, "max_velocity_inside");
+  for (size_t k = 0; k < bodies_.size(); ++k) {
+    Body& b = bodies_[k];
+    if (!state.has(b.spec.name)) throw RestartError("the restart state has no SLS body " + b.spec.name);
+    const Hdf5Group g = state.open_group(b.spec.name);
+    read_state_field(g, "xi_x", b.xi_x);
+    read_state_field(g, "xi_y", b.xi_y);
+    read_state_field(g, "phi_s", b.phi_s);
+    b.volume0 = read_state_number(g, "volume0");
+    refresh_stress(k);
   }
 }
 

@@ -151,6 +151,9 @@ class SlsSolid final : public SolidModel {
   void advance(const FluidState& state, double dt) override;
   SolidDiagnostics diagnostics(bool with_interface) const override;
   void write(Hdf5Group& snapshot) const override;
+  /// Per body its map xi, phi_s and resting volume; the stress is recomputed from them.
+  void write_state(Hdf5Group& state) const override;
+  void read_state(const Hdf5Group& state) override;
 
   /// Cauchy stress of body k at the cell centres: xx, yy, xy, and tt (hoop; 0 planar).
   const CellStress& stress(size_t k) const { return bodies_.at(k).sigma; }

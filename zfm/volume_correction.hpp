@@ -37,6 +37,7 @@
 #include <memory>
 #include <vector>
 
+#include "hdf5_file.hpp"
 #include "triangle_mesh.hpp"
 
 namespace fsiv {
@@ -73,6 +74,11 @@ class VolumeCorrector {
   /// Forgets the symbolic factor and the reference volumes (call after a re-mesh, or
   /// whenever the reference positions X change).
   void reset();
+  /// What the next correction reads besides the mesh: the matrix whose factor
+  /// preconditions it, and the last step's first solution (a restart, restart_state.hpp).
+  /// The factor itself is made again from that matrix by read_state, to the same bits.
+  void write_state(Hdf5Group& state) const;
+  void read_state(const Hdf5Group& state);
   /// Conjugate-gradient iterations preconditioned by the kept factor before M is
   /// factored afresh (volume_correction.cpp says why).
   static constexpr int max_cg_iterations = 10;

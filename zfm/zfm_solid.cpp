@@ -13,6 +13,7 @@
 #include "mesh_generation.hpp"
 #include "phase_timer.hpp"
 #include "patch_recovery.hpp"
+#include "restart_state.hpp"
 
 namespace fsiv {
 namespace {
@@ -565,6 +566,83 @@ void ZfmSolid::write(Hdf5Group& snapshot) const {
     snapshot.write(base + reference_names[1], Y);
     for (size_t c = 0; c < stress_names.size(); ++c) snapshot.write(base + stress_names[c], stress[c]);
     snapshot.write(base + "phi_s", b.phi_s.interior(), dims);
+  }
+}
+
+namespace {
+
+std::vector<double> flat(const std::vector<Point2>& points) {
+  std::vector<double> out;
+  out.reserve(2 * points.size());
+  for (const Point2& p : points) out.insert(out.end(), {p.x(), p.y()});
+  return out;
+}
+
+std::vector<Point2> points_of(const std::vector<double>& values, size_t expected, const std::string& what) {
+  if (values.size() != 2 * expected)
+    throw RestartError("the restart state's " + what + " holds " + std::to_string(values.size()) + " values, not " +
+                       std::to_string(2 * expected));
+  std::vector<Point2> out(expected);
+  for (size_t n = 0; n < expected; ++n) out[n] = Point2(values[2 * n], values[2 * n + 1]);
+  return out;
+}
+
+}  // namespace
+
+void ZfmSolid::write_state(Hdf5Group& state) const {
+  state.set_attribute("max_velocity_inside", max_velocity_inside_);
+  for (const Body& b : bodies_) {
+    Hdf5Group g = state.create_group(b.spec.name);
+    const TriangleMesh& m = b.mesh;
+    g.write("x", flat(m.x));
+    g.write("X", flat(m.X));
+    std::vector<int> tri, side;
+    for (const auto& t : m.tri) tri.insert(tri.end(), t.begin(), t.end());
+    for (unsigned bits : m.side) side.push_back(static_cast<int>(bits));
+    g.write("triangles", tri);
+    g.write("sides", side);
+    g.write("velocity_prev", flat(b.velocity_prev));
+    g.set_attribute("dt_prev", b.dt_prev);
+    g.set_attribute("volume0", b.volume0);
+    g.set_attribute("last_correction", b.last_correction);
+    g.set_attribute("last_volume_error", b.last_volume_error);
+    g.set_attribute("remeshes", b.remeshes);
+    g.set_attribute("reference_smoothed", b.reference_smoothed);
+    b.corrector.write_state(g);
+  }
+}
+
+void ZfmSolid::read_state(const Hdf5Group& state) {
+  max_velocity_inside_ = read_state_number(state, "max_velocity_inside");
+  for (Body& b : bodies_) {
+    if (!state.has(b.spec.name)) throw RestartError("the restart state has no ZFM body " + b.spec.name);
+    const Hdf5Group g = state.open_group(b.spec.name);
+    const std::string where = g.path() + "/";
+    const std::vector<double> sides = read_state_values(g, "sides"), tri = read_state_values(g, "triangles");
+    if (tri.size() % 3 != 0) throw RestartError("the restart state's " + where + "triangles is not a list of triples");
+    TriangleMesh m;
+    m.x = points_of(read_state_values(g, "x"), sides.size(), where + "x");
+    m.X = points_of(read_state_values(g, "X"), sides.size(), where + "X");
+    for (double bits : sides) m.side.push_back(static_cast<unsigned>(bits));
+    for (size_t k = 0; k < tri.size(); k += 3) {
+      std::array<int, 3> t{static_cast<int>(tri[k]), static_cast<int>(tri[k + 1]), static_cast<int>(tri[k + 2])};
+      for (int n : t)
+        if (n < 0 || static_cast<size_t>(n) >= sides.size())
+          throw RestartError("the restart state's " + where + "triangles names node " + std::to_string(n));
+      m.tri.push_back(t);
+    }
+    const std::vector<double> previous = read_state_values(g, "velocity_prev");
+    b.velocity_prev = previous.empty() ? std::vector<Point2>{} : points_of(previous, sides.size(), where + "velocity_prev");
+    b.mesh = std::move(m);
+    b.dt_prev = read_state_number(g, "dt_prev");
+    b.volume0 = read_state_number(g, "volume0");
+    b.last_correction = read_state_number(g, "last_correction");
+    b.last_volume_error = read_state_number(g, "last_volume_error");
+    b.remeshes = static_cast<int>(read_state_number(g, "remeshes"));
+    b.reference_smoothed = static_cast<int>(read_state_number(g, "reference_smoothed"));
+    set_topology(b);
+    b.corrector.read_state(g);
+    refresh(b);
   }
 }
 

@@ -144,6 +144,10 @@ class ZfmSolid final : public SolidModel {
   SolidDiagnostics diagnostics(bool with_interface) const override;
   std::vector<std::string> extra_diagnostic_names() const override;
   void write(Hdf5Group& snapshot) const override;
+  /// Per body its mesh (x, X, triangles, sides), the last step's node velocity and dt
+  /// (AB2), its counters and the volume correction's kept matrix and first guess.
+  void write_state(Hdf5Group& state) const override;
+  void read_state(const Hdf5Group& state) override;
   std::vector<SnapshotMesh> snapshot_meshes() const override;
 
   size_t bodies() const { return bodies_.size(); }
