@@ -8,7 +8,9 @@
 
 #include "cli.hpp"
 #include "cli_commands.hpp"
+#include "hdf5_file.hpp"
 #include "parallel.hpp"
+#include "restart_state.hpp"
 #include "run_driver.hpp"
 #include "stop_request.hpp"
 #include "solid_factory.hpp"
@@ -22,6 +24,7 @@ struct RunArgs {
   std::vector<std::string> sets;
   std::string solid;
   std::string out;
+  std::string restart;  ///< a run file to continue from
   bool no_output = false, json = false, timings = false, quiet = false;
   int threads = 0;  ///< 0: every core
 };
@@ -30,6 +33,27 @@ std::string default_output(const std::string& scene) {
   std::string stem = scene.substr(scene.find_last_of('/') + 1);
   auto dot = stem.rfind(".toml");
   return (dot == std::string::npos ? stem : stem.substr(0, dot)) + ".h5";
+}
+
+/// RUN.h5 continued: RUN-continued.h5 beside it.
+std::string continued_output(const std::string& run) {
+  const std::string stem = run.size() > 3 && run.compare(run.size() - 3, 3, ".h5") == 0 ? run.substr(0, run.size() - 3) : run;
+  return stem + "-continued.h5";
+}
+
+/// The simulation a run file's /restart continues: its stored scene with `sets` on top.
+std::unique_ptr<Simulation> restarted_simulation(const std::string& run, const std::vector<std::string>& sets) {
+  const Hdf5File file(run, Hdf5File::Mode::read);
+  const Hdf5Group& root = file.root();
+  const std::string status = root.has_attribute("status") ? root.string_attribute("status") : "";
+  if (!root.has("restart"))
+    throw RestartError(run + " holds no restart state (status \"" + status +
+                       "\"): only a run that completed or was interrupted can be continued");
+  const std::string scene_file = root.string_attribute("scene_file");
+  Scene scene = load_scene_text(root.read_text("scene"), scene_file, sets);
+  auto sim = std::make_unique<Simulation>(scene, make_solid(scene));
+  sim->read_state(root.open_group("restart"));
+  return sim;
 }
 
 void print_timings(const RunSummary& s, const Simulation& sim) {
@@ -64,31 +88,47 @@ int run(const RunArgs& a) {
   const KernelThreadsFor threads(a.threads);
   std::vector<std::string> sets = a.sets;
   if (!a.solid.empty()) sets.push_back("solid.backend=" + a.solid);
-  const std::string out_path = a.no_output ? "" : (a.out.empty() ? default_output(a.scene) : a.out);
+  const bool restart = !a.restart.empty();
+  if (restart == !a.scene.empty()) {
+    std::cerr << "error: give a scene file, or --restart RUN.h5 to continue a run (not both)\n";
+    return exit_bad_input;
+  }
+  if (restart && !a.solid.empty()) {
+    std::cerr << "error: --solid: a continued run keeps the back-end of " << a.restart << "\n";
+    return exit_bad_input;
+  }
+  const std::string source = restart ? a.restart : a.scene;
+  const std::string out_path =
+      a.no_output ? "" : (!a.out.empty() ? a.out : restart ? continued_output(a.restart) : default_output(a.scene));
   if (!out_path.empty()) {
     std::error_code ec;
     namespace fs = std::filesystem;
-    const fs::path out = fs::weakly_canonical(out_path, ec), scene_path = fs::weakly_canonical(a.scene, ec);
+    const fs::path out = fs::weakly_canonical(out_path, ec), source_path = fs::weakly_canonical(source, ec);
     const fs::path sidecar = fs::path(out).replace_extension(".xmf");
-    if (out == scene_path || sidecar == scene_path) {
-      std::cerr << "error: --out " << out_path << " would overwrite the scene file " << a.scene
-                << " (the run writes RUN.h5 and RUN.xmf): name another file\n";
+    if (out == source_path || sidecar == source_path) {
+      std::cerr << "error: --out " << out_path << " would overwrite " << (restart ? "the run file " : "the scene file ")
+                << source << " (the run writes RUN.h5 and RUN.xmf): name another file\n";
       return exit_bad_input;
     }
   }
   std::unique_ptr<Simulation> sim;
   try {
-    Scene scene = load_scene(a.scene, sets);
-    sim = std::make_unique<Simulation>(scene, make_solid(scene));
+    if (restart) {
+      sim = restarted_simulation(a.restart, sets);
+    } else {
+      Scene scene = load_scene(a.scene, sets);
+      sim = std::make_unique<Simulation>(scene, make_solid(scene));
+    }
   } catch (const SceneError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return exit_bad_input;
   } catch (const std::exception& e) {
-    std::cerr << "error: " << a.scene << ": " << e.what() << "\n";
+    std::cerr << "error: " << source << ": " << e.what() << "\n";
     return exit_bad_input;
   }
   RunOptions opt;
   opt.out_path = out_path;
+  if (restart) opt.continues = a.restart;
   opt.progress = !a.quiet && !a.json && isatty(STDERR_FILENO);
   RunSummary s;
   try {
@@ -111,7 +151,7 @@ int run(const RunArgs& a) {
     std::cout << j.dump(2) << "\n";
   } else if (!a.quiet) {
     const Grid& g = sim->grid();
-    std::cout << fmt::format("scene      {} ({}, {} x {} cells, solid back-end: {})\n", a.scene,
+    std::cout << fmt::format("scene      {} ({}, {} x {} cells, solid back-end: {})\n", restart ? a.restart + " (continued)" : a.scene,
                              to_string(g.coordinates), g.nx, g.ny, sim->solid().name());
     std::cout << fmt::format("status     {} ({})\n", s.status, s.reason);
     std::cout << fmt::format("steps      {}, t = {:.6g}, wall {:.2f} s\n", s.steps, s.t, s.wall_s);
@@ -146,7 +186,11 @@ int run(const RunArgs& a) {
 CommandRunner add_run_command(CLI::App& app) {
   auto a = std::make_shared<RunArgs>();
   CLI::App* c = app.add_subcommand("run", "Run one scene and write RUN.h5 (+ RUN.xmf for ParaView)");
-  c->add_option("scene", a->scene, "Scene file (data/scenes/*.toml)")->required()->check(CLI::ExistingFile);
+  c->add_option("scene", a->scene, "Scene file (data/scenes/*.toml)")->check(CLI::ExistingFile);
+  c->add_option("--restart", a->restart,
+                "Continue the run in RUN.h5 (completed or interrupted) from its last state, its scene with any\n"
+                "--set on top (time.end=T to go further); writes RUN-continued.h5 unless --out names a file")
+      ->check(CLI::ExistingFile);
   c->add_option("--set", a->sets, "Override a scene key, e.g. --set grid.nx=201 (repeatable)")
       ->allow_extra_args(false);  // one KEY=VALUE per --set, so the scene may follow
   c->add_option("--solid", a->solid, "Solid back-end: none, sls or zfm (overrides solid.backend)");
