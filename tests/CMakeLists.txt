@@ -98,3 +98,14 @@ else()
            COMMAND sh -c "echo 'pvpython not found (Debian: python3-paraview): the ParaView check is skipped'; exit 77")
 endif()
 set_tests_properties(${paraview_test} PROPERTIES LABELS paraview SKIP_RETURN_CODE 77)
+
+# The report page in headless Chromium (compare/report_in_browser.py: exit 77, a skip,
+# without a browser; .ci/setup does not install one).
+set(browser_test "browser: the report's images load and it does not scroll sideways at 1400 and 900 px")
+set(browser_dir ${CMAKE_CURRENT_BINARY_DIR}/scratch_browser)
+add_test(NAME ${browser_test}
+         COMMAND sh -c "rm -rf '${browser_dir}' && '$<TARGET_FILE:fsiv>' pair '${CMAKE_SOURCE_DIR}/data/scenes/cavity_elastic_wall.toml' \
+                        --set grid.nx=24 --set grid.ny=24 --set time.end=4 --out '${browser_dir}' --quiet && \
+                        '${Python3_EXECUTABLE}' '${CMAKE_SOURCE_DIR}/compare/report_in_browser.py' '${browser_dir}/report.html' \
+                        --png '${browser_dir}/report.png'")
+set_tests_properties(${browser_test} PROPERTIES LABELS browser SKIP_RETURN_CODE 77)
