@@ -167,7 +167,7 @@ RunSummary run_simulation(Simulation& sim, const RunOptions& opt) {
   sum.solid_volume_change = sim.solid().diagnostics(false).volume_change;
   sum.wall_s = elapsed();
   if (writer) {
-    if (stopped_well) writer->write_restart(sim);
+    if (stopped_well && sc.output_restart) writer->write_restart(sim);
     writer->finish(sum.status, sum.reason, sum.steps, sum.t, sum.wall_s);
     sum.out = writer->path();
   }

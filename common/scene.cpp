@@ -509,6 +509,7 @@ Scene read(const toml::table& root, const std::string& file) {
   Section output = top.table("output", false);
   sc.output_interval = output.number("interval", 0.0);
   if (sc.output_interval < 0) output.fail("interval", "must be >= 0");
+  sc.output_restart = output.boolean("restart", true);
   output.finish();
 
   Section watchdog = top.table("watchdog", false);

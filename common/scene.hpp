@@ -117,6 +117,7 @@ struct Scene {
   long max_steps = 0;       ///< 0: no limit
 
   double output_interval = 0.0;  ///< time between snapshots (0: initial and final only)
+  bool output_restart = true;    ///< write /restart at the end (fsiv run --restart)
   double max_velocity = 1e6;     ///< watchdog: |u| above this is a blow-up
 
   std::string solid_backend = "none";

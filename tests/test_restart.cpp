@@ -5,7 +5,6 @@
 // solvers' kept factors (the two-fluid drop's viscous and pressure solves precondition
 // with an older factor), the SLS map, the ZFM mesh with its AB2 velocity and its volume
 // correction's kept matrix. What cannot be continued is refused with exit 2.
-#include <hdf5.h>
 #include <signal.h>
 #include <sys/wait.h>
 
@@ -145,15 +144,14 @@ TEST_CASE("fsiv run --restart refuses what it cannot continue, with exit 2, and 
   REQUIRE(run_fsiv({"run", test::scene_path("cavity_elastic_wall"), "--solid", "sls", "--set", "grid.nx=24", "--set",
                     "grid.ny=24", "--set", "time.max_steps=3", "--out", run, "--quiet"},
                    dir) == 0);
-  // A file without the restart group: one written before this release, or by a blow-up.
+  // A file without the restart group (output.restart = false, or a blow-up).
   const std::string stateless = dir + "/stateless.h5";
-  std::filesystem::copy_file(run, stateless);
-  {
-    const hid_t f = H5Fopen(stateless.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-    REQUIRE(f >= 0);
-    CHECK(H5Ldelete(f, "restart", H5P_DEFAULT) >= 0);
-    H5Fclose(f);
-  }
+  REQUIRE(run_fsiv({"run", test::scene_path("cavity_elastic_wall"), "--solid", "sls", "--set", "grid.nx=24", "--set",
+                    "grid.ny=24", "--set", "time.max_steps=3", "--set", "output.restart=false", "--out", stateless,
+                    "--quiet"},
+                   dir) == 0);
+  CHECK_FALSE(Hdf5File(stateless, Hdf5File::Mode::read).root().has("restart"));
+  CHECK(Hdf5File(run, Hdf5File::Mode::read).root().has("restart"));
   struct Refusal {
     std::vector<std::string> args;
     std::string says;
