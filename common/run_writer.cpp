@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 
 #include "hdf5_file.hpp"
@@ -86,7 +87,11 @@ RunWriter::RunWriter(const std::string& path, const Simulation& sim)
   file_ = std::make_unique<Hdf5File>(partial_, Hdf5File::Mode::create);
   Hdf5Group& root = file_->root();
   root.write_text("scene", sim.scene().resolved);  // a dataset: a scene may exceed an attribute's 64 KB
-  root.set_attribute("scene_file", sim.scene().file);
+  // Absolute: a run continued from this file (fsiv run --restart) finds the scene's
+  // reference files from it, from any folder.
+  std::error_code ec;
+  const std::filesystem::path scene_file = std::filesystem::absolute(sim.scene().file, ec);
+  root.set_attribute("scene_file", ec ? sim.scene().file : scene_file.lexically_normal().string());
   root.set_attribute("version", std::string(fsiv_version()));
   root.set_attribute("coordinates", to_string(grid_.coordinates));
   root.set_attribute("solid_backend", sim.solid().name());
