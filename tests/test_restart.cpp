@@ -92,7 +92,7 @@ TEST_CASE("A run stopped after N steps and continued with --restart ends with th
   const std::vector<RestartCase> cases{
       {"cavity_elastic_wall", "sls", {"grid.nx=51", "grid.ny=51"}, 30},
       {"cavity_elastic_wall", "zfm", {"grid.nx=51", "grid.ny=51"}, 30},
-      {"disk_soft_shear", "zfm", {"grid.nx=32", "grid.ny=16"}, 60},  // re-meshes on the way
+      {"disk_soft_shear", "zfm", {"grid.nx=32", "grid.ny=16"}, 150},  // re-meshed at steps 131 and 225
       {"oscillating_drop", "", {"grid.nx=32", "grid.ny=32"}, 30},
       {"droplet_pool_sphere", "zfm", {"grid.nx=50", "grid.ny=125"}, 15},  // axisymmetric, two fluids, a solid
   };
