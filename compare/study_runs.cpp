@@ -106,7 +106,22 @@ std::vector<RunOutcome> run_requests(const std::vector<RunRequest>& all, const R
     j.stderr_path = stem + ".log" + mine;
     work.push_back(j);
   }
-  std::vector<JobResult> res = work.empty() ? std::vector<JobResult>{} : run_jobs(work, jobs);
+  std::vector<JobResult> res;
+  try {
+    res = work.empty() ? std::vector<JobResult>{} : run_jobs(work, jobs);
+  } catch (const StopRequested&) {
+    // The runs stopped with their state in their files: their logs go beside them too
+    // (not those of a run refused because another command writes it).
+    for (const Job& j : work) {
+      const std::string stem = j.stdout_path.substr(0, j.stdout_path.rfind(".run.json"));
+      std::error_code ec;
+      if (!std::filesystem::exists(j.stderr_path, ec) || text_of(j.stderr_path).find(run_locked_phrase) != std::string::npos)
+        continue;
+      std::filesystem::rename(j.stdout_path, stem + ".run.json", ec);
+      std::filesystem::rename(j.stderr_path, stem + ".log", ec);
+    }
+    throw;
+  }
   // A run refused because another command was writing the same file (two gate commands
   // on one folder): wait until that writer is done, then take its run if it completed
   // (reusable_run), or make it here after all (also when the other command has not yet

@@ -216,7 +216,20 @@ TEST_CASE("fsiv pair forwards SIGTERM to its runs, waits for them, and leaves no
   int status = wait_exit(pid);
   REQUIRE(WIFEXITED(status));
   CHECK(WEXITSTATUS(status) == 143);
-  for (const char* b : {"sls", "zfm"}) check_interrupted(runs + "/" + b + ".h5", "SIGTERM");
+  for (const char* b : {"sls", "zfm"}) {
+    check_interrupted(runs + "/" + b + ".h5", "SIGTERM");
+    // Each run's log is in place beside its file, and no command's own copy is left.
+    const std::string log = runs + "/" + b + ".log";
+    REQUIRE(std::filesystem::exists(log));
+    std::ifstream in(log);
+    CHECK(std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()).find("interrupted") !=
+          std::string::npos);
+  }
+  for (const auto& f : std::filesystem::directory_iterator(runs)) {
+    INFO(f.path().filename().string());
+    CHECK(f.path().filename().string().find(".log.") == std::string::npos);
+    CHECK(f.path().filename().string().find(".run.json.") == std::string::npos);
+  }
   // No process still runs with this output folder in its command line.
   for (const auto& p : std::filesystem::directory_iterator("/proc")) {
     std::ifstream cmd(p.path() / "cmdline");
