@@ -16,7 +16,7 @@
 /// CHOLMOD calls to order a matrix, swaps in a handler of its own for SIGTERM around
 /// each ordering (GKlib's gk_sigtrap) and restores ours without SA_RESTART. A SIGTERM
 /// that arrived during an ordering was taken by METIS and lost, and the run went on to
-/// its end (1 pair in 27 under load). A blocked signal waits for sigwait, whatever
+/// its end (3 of 77 pairs under load). A blocked signal waits for sigwait, whatever
 /// handler is installed. The mask must hold in threads that libraries start before
 /// main (OpenBLAS's), so fsiv's main blocks both signals before it starts itself
 /// again (main.cpp): a mask is kept across exec.
