@@ -10,6 +10,7 @@
 
 #include "fields.hpp"
 #include "hdf5_file.hpp"
+#include "operators.hpp"
 
 namespace fsiv {
 
@@ -55,6 +56,28 @@ inline double read_state_number(const Hdf5Group& g, const std::string& name) {
 inline std::vector<double> read_state_values(const Hdf5Group& g, const std::string& name) {
   if (!g.has(name)) throw RestartError("the restart state has no " + g.path() + "/" + name);
   return g.read(name);
+}
+
+/// A sparse matrix as PREFIX_rows (an attribute), PREFIX_outer, PREFIX_inner and
+/// PREFIX_values (compressed columns).
+inline void write_state_matrix(Hdf5Group& g, const std::string& prefix, const SparseMatrix& a) {
+  g.set_attribute(prefix + "_rows", static_cast<double>(a.rows()));
+  g.write(prefix + "_outer", std::vector<int>(a.outerIndexPtr(), a.outerIndexPtr() + a.outerSize() + 1));
+  g.write(prefix + "_inner", std::vector<int>(a.innerIndexPtr(), a.innerIndexPtr() + a.nonZeros()));
+  g.write(prefix + "_values", std::vector<double>(a.valuePtr(), a.valuePtr() + a.nonZeros()));
+}
+
+inline SparseMatrix read_state_matrix(const Hdf5Group& g, const std::string& prefix) {
+  const auto rows = static_cast<Eigen::Index>(read_state_number(g, prefix + "_rows"));
+  const std::vector<double> outer = read_state_values(g, prefix + "_outer"), inner = read_state_values(g, prefix + "_inner"),
+                            values = read_state_values(g, prefix + "_values");
+  if (rows < 0 || outer.size() != static_cast<size_t>(rows) + 1 || inner.size() != values.size() ||
+      outer.back() != static_cast<double>(values.size()))
+    throw RestartError("the restart state's " + g.path() + "/" + prefix + " is not a " + std::to_string(rows) +
+                       "-row matrix in compressed columns");
+  std::vector<int> outer_i(outer.begin(), outer.end()), inner_i(inner.begin(), inner.end());
+  return Eigen::Map<const SparseMatrix>(rows, rows, static_cast<Eigen::Index>(values.size()), outer_i.data(),
+                                        inner_i.data(), values.data());
 }
 
 }  // namespace fsiv

@@ -68,30 +68,24 @@ void SpdSolver::factor() {
 void SpdSolver::write_state(Hdf5Group& state, const std::string& prefix) const {
   state.set_attribute(prefix + "_analysed", analysed_ ? 1.0 : 0.0);
   if (!analysed_) return;
-  state.set_attribute(prefix + "_rows", static_cast<double>(a_.rows()));
   state.set_attribute(prefix + "_factor_current", factor_current_ ? 1.0 : 0.0);
   state.set_attribute(prefix + "_solves_since_change", solves_since_change_);
-  state.write(prefix + "_outer", std::vector<int>(a_.outerIndexPtr(), a_.outerIndexPtr() + a_.outerSize() + 1));
-  state.write(prefix + "_inner", std::vector<int>(a_.innerIndexPtr(), a_.innerIndexPtr() + a_.nonZeros()));
-  state.write(prefix + "_values", std::vector<double>(a_.valuePtr(), a_.valuePtr() + a_.nonZeros()));
+  write_state_matrix(state, prefix, a_);
   // A current factor is of these values: not stored twice.
   if (!factor_current_) state.write(prefix + "_factored_values", factored_values_);
 }
 
 void SpdSolver::read_state(const Hdf5Group& state, const std::string& prefix) {
   if (read_state_number(state, prefix + "_analysed") == 0.0) return;  // as fresh: set_matrix, then the first solve
-  const auto rows = static_cast<Eigen::Index>(read_state_number(state, prefix + "_rows"));
   const bool current = read_state_number(state, prefix + "_factor_current") != 0.0;
-  const std::vector<double> outer = read_state_values(state, prefix + "_outer"),
-                            inner = read_state_values(state, prefix + "_inner"),
-                            values = read_state_values(state, prefix + "_values"),
-                            factored = current ? values : read_state_values(state, prefix + "_factored_values");
-  if (outer.size() != static_cast<size_t>(rows) + 1 || inner.size() != values.size() ||
-      factored.size() != values.size() || outer.back() != static_cast<double>(values.size()))
-    throw RestartError("the restart state's " + prefix + " is not a " + std::to_string(rows) + "-row CSC matrix");
-  std::vector<int> outer_i(outer.begin(), outer.end()), inner_i(inner.begin(), inner.end());
-  a_ = Eigen::Map<const SparseMatrix>(rows, rows, static_cast<Eigen::Index>(factored.size()), outer_i.data(),
-                                      inner_i.data(), factored.data());
+  a_ = read_state_matrix(state, prefix);
+  const std::vector<double> values(a_.valuePtr(), a_.valuePtr() + a_.nonZeros());
+  if (!current) {
+    const std::vector<double> factored = read_state_values(state, prefix + "_factored_values");
+    if (factored.size() != values.size())
+      throw RestartError("the restart state's " + prefix + "_factored_values does not fit its matrix");
+    std::copy(factored.begin(), factored.end(), a_.valuePtr());
+  }
   analysed_ = false;
   factor();
   --factorizations_;  // made again, not a new one

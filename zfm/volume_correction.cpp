@@ -159,11 +159,7 @@ void VolumeCorrector::write_state(Hdf5Group& state) const {
   state.set_attribute("corrector_elements", static_cast<double>(f.elements));
   state.set_attribute("corrector_dofs", f.dofs);
   state.write("corrector_last_y", std::vector<double>(f.last_y.data(), f.last_y.data() + f.last_y.size()));
-  if (!f.factored) return;
-  state.set_attribute("corrector_rows", static_cast<double>(f.M.rows()));
-  state.write("corrector_outer", std::vector<int>(f.M.outerIndexPtr(), f.M.outerIndexPtr() + f.M.outerSize() + 1));
-  state.write("corrector_inner", std::vector<int>(f.M.innerIndexPtr(), f.M.innerIndexPtr() + f.M.nonZeros()));
-  state.write("corrector_values", std::vector<double>(f.M.valuePtr(), f.M.valuePtr() + f.M.nonZeros()));
+  if (f.factored) write_state_matrix(state, "corrector", f.M);
 }
 
 void VolumeCorrector::read_state(const Hdf5Group& state) {
@@ -174,15 +170,7 @@ void VolumeCorrector::read_state(const Hdf5Group& state) {
   const std::vector<double> y = read_state_values(state, "corrector_last_y");
   f.last_y = Eigen::Map<const Eigen::VectorXd>(y.data(), static_cast<Eigen::Index>(y.size()));
   if (read_state_number(state, "corrector_factored") == 0.0) return;
-  const auto rows = static_cast<Eigen::Index>(read_state_number(state, "corrector_rows"));
-  const std::vector<double> outer = read_state_values(state, "corrector_outer"),
-                            inner = read_state_values(state, "corrector_inner"),
-                            values = read_state_values(state, "corrector_values");
-  if (outer.size() != static_cast<size_t>(rows) + 1 || inner.size() != values.size() || outer.back() != values.size())
-    throw RestartError("the restart state's volume-correction matrix is not a " + std::to_string(rows) + "-row CSC matrix");
-  std::vector<int> outer_i(outer.begin(), outer.end()), inner_i(inner.begin(), inner.end());
-  f.M = Eigen::Map<const Sparse>(rows, rows, static_cast<Eigen::Index>(values.size()), outer_i.data(), inner_i.data(),
-                                 values.data());
+  f.M = read_state_matrix(state, "corrector");
   use_smallest_factor_ordering(f.llt.cholmod());
   f.llt.analyzePattern(f.M);
   f.llt.factorize(f.M);
