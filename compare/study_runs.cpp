@@ -43,6 +43,14 @@ std::string text_of(const std::string& path) {
   return text.str();
 }
 
+/// Moves a run's log and JSON summary from this command's own names to STEM.log and
+/// STEM.run.json, beside its file.
+void move_into_place(const Job& job, const std::string& stem) {
+  std::error_code ec;
+  std::filesystem::rename(job.stdout_path, stem + ".run.json", ec);
+  std::filesystem::rename(job.stderr_path, stem + ".log", ec);
+}
+
 }  // namespace
 
 std::optional<RunOutcome> reusable_run(const RunRequest& r, const std::string& exe) {
@@ -112,13 +120,11 @@ std::vector<RunOutcome> run_requests(const std::vector<RunRequest>& all, const R
   } catch (const StopRequested&) {
     // The runs stopped with their state in their files: their logs go beside them too
     // (not those of a run refused because another command writes it).
-    for (const Job& j : work) {
-      const std::string stem = j.stdout_path.substr(0, j.stdout_path.rfind(".run.json"));
+    for (size_t m = 0; m < work.size(); ++m) {
       std::error_code ec;
-      if (!std::filesystem::exists(j.stderr_path, ec) || text_of(j.stderr_path).find(run_locked_phrase) != std::string::npos)
-        continue;
-      std::filesystem::rename(j.stdout_path, stem + ".run.json", ec);
-      std::filesystem::rename(j.stderr_path, stem + ".log", ec);
+      if (std::filesystem::exists(work[m].stderr_path, ec) &&
+          text_of(work[m].stderr_path).find(run_locked_phrase) == std::string::npos)
+        move_into_place(work[m], stem_of(requests[m]));
     }
     throw;
   }
@@ -150,8 +156,7 @@ std::vector<RunOutcome> run_requests(const std::vector<RunRequest>& all, const R
       std::filesystem::remove(work[m].stderr_path, ec);
       continue;
     }
-    std::filesystem::rename(work[m].stdout_path, stem + ".run.json", ec);
-    std::filesystem::rename(work[m].stderr_path, stem + ".log", ec);
+    move_into_place(work[m], stem);
     RunOutcome& o = out[made_at[m]];
     o.exit_code = res[m].exit_code;
     o.log = text_of(stem + ".log");

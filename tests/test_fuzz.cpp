@@ -27,13 +27,6 @@ namespace {
 constexpr int cases = 200;
 constexpr double case_limit_s = 60;  // far above the slowest case here (a few seconds)
 
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 /// One mutation of `text`, drawn from `rng`; `what` says which, for the failure message.
 std::string mutate(std::string text, std::mt19937& rng, std::string& what) {
   auto pick = [&](size_t n) { return std::uniform_int_distribution<size_t>(0, n - 1)(rng); };
@@ -100,7 +93,7 @@ TEST_CASE("Fuzz: 200 mutated scenes end with a documented exit code, and a rejec
   for (int k = 0; k < cases; ++k) {
     const fs::path& scene = scenes[std::uniform_int_distribution<size_t>(0, scenes.size() - 1)(rng)];
     std::string what;
-    const std::string text = mutate(read_file(scene), rng, what);
+    const std::string text = mutate(fsiv::test::file_text(scene), rng, what);
     const std::string case_dir = dir + "/" + std::to_string(k);
     fs::create_directories(case_dir);
     const std::string file = case_dir + "/scene.toml";
@@ -109,7 +102,7 @@ TEST_CASE("Fuzz: 200 mutated scenes end with a documented exit code, and a rejec
     const pid_t pid = fsiv::test::spawn_fsiv(
         {"run", file, "--out", case_dir + "/run.h5", "--set", "time.max_steps=2", "--threads", "1", "--quiet"}, log);
     const std::optional<int> status = fsiv::test::wait_for_exit(pid, case_limit_s);
-    INFO("case " << k << ": " << scene.filename().string() << ", " << what << "\n" << read_file(log));
+    INFO("case " << k << ": " << scene.filename().string() << ", " << what << "\n" << fsiv::test::file_text(log));
     REQUIRE(status);  // not a hang
     REQUIRE_FALSE(WIFSIGNALED(*status));
     REQUIRE(WIFEXITED(*status));

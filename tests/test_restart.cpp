@@ -13,7 +13,6 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -33,11 +32,6 @@ int run_fsiv(const std::vector<std::string>& args, const std::string& dir) {
   REQUIRE(status);
   REQUIRE(WIFEXITED(*status));
   return WEXITSTATUS(*status);
-}
-
-std::string text_of(const std::string& path) {
-  std::ifstream in(path);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
 /// Equal to the bit, NaN (a contour's separator row) equal to NaN.
@@ -171,7 +165,7 @@ TEST_CASE("fsiv run --restart refuses what it cannot continue, with exit 2, and 
     if (std::find(args.begin(), args.end(), "--out") == args.end()) args.insert(args.end(), {"--out", out});
     INFO(r.says);
     CHECK(run_fsiv(args, dir) == 2);
-    CHECK(text_of(dir + "/err.txt").find(r.says) != std::string::npos);
+    CHECK(test::file_text(dir + "/err.txt").find(r.says) != std::string::npos);
     CHECK_FALSE(std::filesystem::exists(out));
     CHECK_FALSE(std::filesystem::exists(out + ".partial"));
   }

@@ -139,9 +139,7 @@ TEST_CASE("Two runs given one --out: the second is refused and the first's file 
   int status = wait_exit(start_fsiv(run, second_dir));
   REQUIRE(WIFEXITED(status));
   CHECK(WEXITSTATUS(status) == 2);
-  std::ifstream err(second_dir + "/err.txt");
-  std::string message((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
-  CHECK(message.find("another fsiv (pid " + std::to_string(first) + ") is writing this run") != std::string::npos);
+  CHECK(test::file_text(second_dir + "/err.txt").find("another fsiv (pid " + std::to_string(first) + ") is writing this run") != std::string::npos);
   kill(first, SIGTERM);
   status = wait_exit(first);
   REQUIRE(WIFEXITED(status));
@@ -221,9 +219,7 @@ TEST_CASE("fsiv pair forwards SIGTERM to its runs, waits for them, and leaves no
     // Each run's log is in place beside its file, and no command's own copy is left.
     const std::string log = runs + "/" + b + ".log";
     REQUIRE(std::filesystem::exists(log));
-    std::ifstream in(log);
-    CHECK(std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()).find("interrupted") !=
-          std::string::npos);
+    CHECK(test::file_text(log).find("interrupted") != std::string::npos);
   }
   for (const auto& f : std::filesystem::directory_iterator(runs)) {
     INFO(f.path().filename().string());
@@ -232,9 +228,7 @@ TEST_CASE("fsiv pair forwards SIGTERM to its runs, waits for them, and leaves no
   }
   // No process still runs with this output folder in its command line.
   for (const auto& p : std::filesystem::directory_iterator("/proc")) {
-    std::ifstream cmd(p.path() / "cmdline");
-    std::string line((std::istreambuf_iterator<char>(cmd)), std::istreambuf_iterator<char>());
-    CHECK(line.find(runs + "/") == std::string::npos);
+    CHECK(test::file_text(p.path() / "cmdline").find(runs + "/") == std::string::npos);
   }
 }
 

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <thread>
@@ -195,6 +196,11 @@ std::optional<int> wait_for_exit(pid_t pid, double limit_s) {
   kill(pid, SIGKILL);
   waitpid(pid, &status, 0);
   return std::nullopt;
+}
+
+std::string file_text(const std::string& path) {
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
 }  // namespace fsiv::test

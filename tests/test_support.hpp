@@ -66,5 +66,7 @@ pid_t spawn_fsiv(const std::vector<std::string>& args, const std::string& out_pa
 /// waitpid's status of the child within `limit_s` seconds; none, after a SIGKILL, if it
 /// had not ended by then.
 std::optional<int> wait_for_exit(pid_t pid, double limit_s);
+/// The whole text of a file ("" if it cannot be read).
+std::string file_text(const std::string& path);
 
 }  // namespace fsiv::test
