@@ -31,6 +31,8 @@ find_package(fmt REQUIRED)
 find_package(muparser REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 include(CTest)  # BUILD_TESTING (ON by default): the tests and their Catch2
 if(BUILD_TESTING)
   # Catch2 v3 where it is packaged (Debian 13, Ubuntu 24.04), else v2.13 (Debian 12);
@@ -83,7 +85,7 @@ set(FSIV_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/fsiv)
 install(EXPORT fsivTargets NAMESPACE fsiv:: DESTINATION ${FSIV_CMAKE_DIR})
 include(CMakePackageConfigHelpers)
 # The config finds what the static libraries link (CGAL for ZFM's meshing, and the
-# private fmt and toml++ too) and the SuiteSparse target (common/suitesparse.cmake).
+# private fmt, toml++ and FFTW too) and the SuiteSparse target (common/suitesparse.cmake).
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/fsivConfig.cmake.in [=[
 @PACKAGE_INIT@
 include(CMakeFindDependencyMacro)
@@ -94,6 +96,8 @@ find_dependency(fmt)
 find_dependency(muparser)
 find_dependency(OpenMP COMPONENTS CXX)
 find_dependency(CGAL)
+find_dependency(PkgConfig)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 include(${CMAKE_CURRENT_LIST_DIR}/suitesparse.cmake)
 include(${CMAKE_CURRENT_LIST_DIR}/fsivTargets.cmake)
 check_required_components(fsiv)

@@ -37,6 +37,19 @@ VelocityLayout::VelocityLayout(const Grid& grid, const BoundaryConditions& bc)
   face_volume_ = Eigen::Map<Vector>(volume.data(), static_cast<Eigen::Index>(volume.size()));
 }
 
+BlockShape VelocityLayout::block_of(int first, int end) const {
+  if (end <= first) return {};
+  const Face& a = faces_[static_cast<size_t>(first)];
+  const Face& z = faces_[static_cast<size_t>(end - 1)];
+  const int mx = z.i - a.i + 1, my = z.j - a.j + 1;
+  if (mx <= 0 || static_cast<long>(mx) * my != end - first) return {};
+  for (int k = first; k < end; ++k) {
+    const Face& f = faces_[static_cast<size_t>(k)];
+    if (f.i - a.i != (k - first) % mx || f.j - a.j != (k - first) / mx) return {};
+  }
+  return {mx, my};
+}
+
 void VelocityLayout::gather(const VelocityField& vel, Vector& U) const {
   U.resize(size());
   for (int k = 0; k < size(); ++k) {

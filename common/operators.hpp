@@ -41,12 +41,21 @@ namespace fsiv {
 using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
 using Vector = Eigen::VectorXd;
 
+/// How the unknowns of a block lie on the grid: mx per row, my rows, i fastest (0 x 0:
+/// not a rectangle).
+struct BlockShape {
+  int mx = 0, my = 0;
+};
+
 class VelocityLayout {
  public:
   VelocityLayout(const Grid& grid, const BoundaryConditions& bc);
 
   int size() const { return static_cast<int>(faces_.size()); }
   int u_count() const { return u_count_; }
+  /// The u and v unknowns' blocks, each a rectangle of faces in row order.
+  BlockShape u_block() const { return block_of(0, u_count_); }
+  BlockShape v_block() const { return block_of(u_count_, size()); }
   /// Index of the unknown at u(i, j) / v(i, j), or -1 for a wall face. Interior range.
   int u_index(int i, int j) const { return u_map_[static_cast<size_t>(j) * (grid_.nx + 1) + i]; }
   int v_index(int i, int j) const { return v_map_[static_cast<size_t>(j) * grid_.nx + i]; }
@@ -60,6 +69,7 @@ class VelocityLayout {
   void scatter(const Vector& U, VelocityField& vel) const;
 
  private:
+  BlockShape block_of(int first, int end) const;
   Grid grid_;
   int u_count_ = 0;
   std::vector<int> u_map_, v_map_;

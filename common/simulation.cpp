@@ -97,7 +97,7 @@ Simulation::Simulation(const Scene& scene, std::unique_ptr<SolidModel> solid)
       p_(grid_), rho_(grid_), mu_(grid_),
       viscous_(fluid_->uniform_viscosity() && ops_.laplacian_form_is_exact() ? ViscousForm::vector_laplacian
                                                                            : ViscousForm::strain_rate,
-               ops_.layout().u_count()),
+               ops_.layout().u_count(), ops_.layout().u_block(), ops_.layout().v_block()),
       t_(scene.t_start) {
   if (prescribed()) {  // transport only: no flow to solve, no matrices to build
     set_prescribed_faces(t_);
@@ -111,6 +111,7 @@ Simulation::Simulation(const Scene& scene, std::unique_ptr<SolidModel> solid)
     for (int i = 0; i < vel_.v.ni(); ++i)
       vel_.v(i, j) = scene.initial_v(grid_.x_cell(i), grid_.y_node(j), t_);
   bc_.fill_ghosts(vel_, t_);
+  poisson_.set_block_shape({grid_.nx, grid_.ny});
   update_properties();
   // Start from a discretely divergence-free field; the pressure starts at zero.
   Vector U;

@@ -48,6 +48,12 @@ void SpdSolver::set_matrix(SparseMatrix a) {
     solves_since_change_ = 0;
   }
   a_ = std::move(a);
+  transforms_checked_ = false;
+}
+
+void SpdSolver::set_block_shape(BlockShape shape) {
+  shape_ = shape;
+  transforms_checked_ = false;
 }
 
 void SpdSolver::factor() {
@@ -66,19 +72,22 @@ void SpdSolver::factor() {
 }
 
 void SpdSolver::write_state(Hdf5Group& state, const std::string& prefix) const {
+  // The matrix is state whether CHOLMOD or the transforms solve it: a caller that keeps
+  // its matrix's dt (ViscousSolve) does not set it again after a restart.
   state.set_attribute(prefix + "_analysed", analysed_ ? 1.0 : 0.0);
+  if (a_.rows() > 0) write_state_matrix(state, prefix, a_);
   if (!analysed_) return;
   state.set_attribute(prefix + "_factor_current", factor_current_ ? 1.0 : 0.0);
   state.set_attribute(prefix + "_solves_since_change", solves_since_change_);
-  write_state_matrix(state, prefix, a_);
   // A current factor is of these values: not stored twice.
   if (!factor_current_) state.write(prefix + "_factored_values", factored_values_);
 }
 
 void SpdSolver::read_state(const Hdf5Group& state, const std::string& prefix) {
-  if (read_state_number(state, prefix + "_analysed") == 0.0) return;  // as fresh: set_matrix, then the first solve
+  transforms_checked_ = false;
+  if (state.has_attribute(prefix + "_rows")) a_ = read_state_matrix(state, prefix);
+  if (read_state_number(state, prefix + "_analysed") == 0.0) return;  // as fresh: the first solve factors or plans
   const bool current = read_state_number(state, prefix + "_factor_current") != 0.0;
-  a_ = read_state_matrix(state, prefix);
   const std::vector<double> values(a_.valuePtr(), a_.valuePtr() + a_.nonZeros());
   if (!current) {
     const std::vector<double> factored = read_state_values(state, prefix + "_factored_values");
@@ -96,6 +105,15 @@ void SpdSolver::read_state(const Hdf5Group& state, const std::string& prefix) {
 
 SolveReport SpdSolver::solve(const Vector& b, Vector& x) {
   SolveReport report;
+  if (!transforms_checked_) {
+    transforms_ = shape_.mx > 0 ? SeparableSolver::recognize(a_, shape_) : nullptr;
+    transforms_checked_ = true;
+  }
+  if (transforms_) {
+    transforms_->solve(b, x);
+    if (!x.allFinite()) throw std::runtime_error(name_ + ": the solve produced non-finite values");
+    return report;  // direct, as a solve with a current factor
+  }
   if (!analysed_) {
     factor();
     report.refactored = true;

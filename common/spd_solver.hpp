@@ -12,13 +12,17 @@
 ///   used directly after) only if that takes more than `refactor_after` iterations, or
 ///   once the matrix has stayed the same for `settle_solves` solves (then a factor pays
 ///   for itself within a few steps).
-/// With constant coefficients this is one factorization per run.
+/// With constant coefficients this is one factorization per run. Given the block's shape,
+/// a matrix of the constant-coefficient form of separable_solver.hpp is solved by fast
+/// transforms instead, and CHOLMOD is not used while it keeps that form.
 #include <Eigen/CholmodSupport>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "hdf5_file.hpp"
 #include "operators.hpp"
+#include "separable_solver.hpp"
 
 namespace fsiv {
 
@@ -47,6 +51,11 @@ class SpdSolver {
 
   /// Sets the matrix; the pattern must match the first call's.
   void set_matrix(SparseMatrix a);
+  /// How the unknowns lie on the grid: lets a matrix of the separable form be solved by
+  /// transforms (separable_solver.hpp). Without it every solve goes through CHOLMOD.
+  void set_block_shape(BlockShape shape);
+  /// Whether the current matrix is solved by transforms (known after the first solve).
+  bool uses_transforms() const { return transforms_ != nullptr; }
   /// Solves A x = b; x holds the initial guess on entry. Throws std::runtime_error if
   /// CHOLMOD fails (matrix not positive definite) or PCG does not converge.
   SolveReport solve(const Vector& b, Vector& x);
@@ -72,6 +81,9 @@ class SpdSolver {
   Eigen::CholmodSupernodalLLT<SparseMatrix> llt_;
   bool analysed_ = false, factor_current_ = false;
   int factorizations_ = 0;
+  BlockShape shape_;
+  std::unique_ptr<SeparableSolver> transforms_;
+  bool transforms_checked_ = false;  ///< recognize() has seen the current matrix
 };
 
 }  // namespace fsiv

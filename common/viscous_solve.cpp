@@ -6,6 +6,14 @@
 
 namespace fsiv {
 
+ViscousSolve::ViscousSolve(ViscousForm form, int u_count, BlockShape u_shape, BlockShape v_shape)
+    : form_(form), u_count_(u_count) {
+  if (form_ == ViscousForm::vector_laplacian) {
+    coupled_.set_block_shape(u_shape);
+    v_block_.set_block_shape(v_shape);
+  }
+}
+
 void ViscousSolve::set_operator(SparseMatrix k) {
   k_ = std::move(k);
   matrix_dt_ = -1.0;  // the factors must be rebuilt

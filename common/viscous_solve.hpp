@@ -15,8 +15,9 @@ namespace fsiv {
 
 class ViscousSolve {
  public:
-  /// `u_count`: how many of the unknowns are u faces (they come first).
-  ViscousSolve(ViscousForm form, int u_count) : form_(form), u_count_(u_count) {}
+  /// `u_count`: how many of the unknowns are u faces (they come first); in the split form
+  /// each block's shape lets a uniform-coefficient block be solved by transforms.
+  ViscousSolve(ViscousForm form, int u_count, BlockShape u_shape = {}, BlockShape v_shape = {});
 
   ViscousForm form() const { return form_; }
   /// K, after the viscosity changed; the factors are rebuilt at the next solve.
@@ -26,6 +27,7 @@ class ViscousSolve {
   /// iterations of the solves (0 for direct ones).
   int solve(const Vector& rho_m, double dt, double theta, const Vector& rhs, Vector& U);
   int factorizations() const { return coupled_.factorizations() + v_block_.factorizations(); }
+  bool uses_transforms() const { return coupled_.uses_transforms() && v_block_.uses_transforms(); }
   /// The solvers' state and the dt and theta their matrices are of (a restart).
   void write_state(Hdf5Group& state) const;
   void read_state(const Hdf5Group& state);

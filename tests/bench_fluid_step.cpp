@@ -6,8 +6,9 @@
 //   build/tests/bench_fluid_step --benchmark_filter=256
 //
 // Each fluid-step row reports the per-phase split (ms per step) as counters and the
-// throughput in cell-steps per second; the Poisson row is one CHOLMOD solve with the
-// factor reused, the figure the step is measured against.
+// throughput in cell-steps per second; the Poisson rows are one solve, by CHOLMOD with
+// its factor reused and by fast transforms (separable_solver.hpp, what the step uses
+// here), the figures the step is measured against.
 #include <benchmark/benchmark.h>
 
 #include "scene.hpp"
@@ -39,16 +40,19 @@ void fluid_step(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(n) * n * steps / 1e6, benchmark::Counter::kIsRate);
 }
 
-void poisson_solve(benchmark::State& state) {
+void poisson_solve(benchmark::State& state, bool transforms) {
   int n = static_cast<int>(state.range(0));
   Scene sc = cavity(n);
   BoundaryConditions bc(sc.grid, sc.boundary);
   MacOperators ops(sc.grid, bc);
   SpdSolver solver("benchmark Poisson");
+  if (transforms) solver.set_block_shape({n, n});
   solver.set_matrix(ops.projection_matrix(ops.layout().face_volume().cwiseInverse()));
   Vector b = Vector::LinSpaced(sc.grid.cell_count(), -1.0, 1.0);
   Vector x = Vector::Zero(b.size());
-  solver.solve(b, x);  // analyse + factor once
+  b.array() -= b.mean();
+  solver.solve(b, x);  // analyse + factor once, or plan the transforms
+  if (solver.uses_transforms() != transforms) state.SkipWithError("the solver is not the one asked for");
   for (auto _ : state) {
     solver.solve(b, x);
     benchmark::DoNotOptimize(x.data());
@@ -58,5 +62,6 @@ void poisson_solve(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(fluid_step)->Arg(128)->Arg(256)->Arg(512)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(poisson_solve)->Arg(128)->Arg(256)->Arg(512)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(poisson_solve, cholmod, false)->Arg(128)->Arg(256)->Arg(512)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(poisson_solve, transforms, true)->Arg(128)->Arg(256)->Arg(512)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

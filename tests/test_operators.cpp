@@ -3,6 +3,7 @@
 
 #include "catch.hpp"
 #include "operators.hpp"
+#include "separable_solver.hpp"
 #include "spd_solver.hpp"
 #include "test_support.hpp"
 #include "weighted_gram.hpp"
@@ -36,6 +37,7 @@ std::vector<Setup> setups() {
       {"channel with outflow", Grid(12, 10, 0, 2, 0, 1, Coordinates::planar), sides(K::free_slip, K::outflow, K::no_slip, K::no_slip)},
       {"free-slip box", Grid(12, 10, 0, 2, 0, 1, Coordinates::planar), sides(K::free_slip, K::free_slip, K::no_slip, K::moving_wall)},
       {"axisymmetric", Grid(10, 12, 0, 1, 0, 1.5, Coordinates::axisymmetric), sides(K::axis, K::moving_wall, K::no_slip, K::outflow)},
+      {"planar walls, 14 x 12", Grid(14, 12, 0, 1, 0, 1, Coordinates::planar), sides(K::no_slip, K::no_slip, K::no_slip, K::moving_wall)},
   };
 }
 
@@ -186,4 +188,86 @@ TEST_CASE("WeightedGram gives B^T diag(w) B for changing w, with a fixed pattern
     Vector d = random_vector(ops.layout().size(), 9).cwiseAbs();
     CHECK((ops.projection_matrix_fast(d) - ops.projection_matrix(d)).norm() <= 1e-12 * ops.projection_matrix(d).norm());
   }
+}
+
+namespace {
+
+/// The three systems of a constant-coefficient step: pressure (pinned where it is pure
+/// Neumann), and the u and v blocks of (rho M / dt + theta K), uniform rho and mu.
+struct StepSystems {
+  SparseMatrix pressure, u_block, v_block;
+  BlockShape cells, u_shape, v_shape;
+};
+
+StepSystems step_systems(const Setup& s) {
+  BoundaryConditions bc(s.grid, s.sides);
+  MacOperators ops(s.grid, bc);
+  const double rho = 1.3, mu = 0.07, dt = 0.01, theta = 0.5;
+  StepSystems sys;
+  sys.pressure = ops.projection_matrix_fast(ops.layout().face_volume().cwiseInverse() / rho);
+  CellField mu_field(s.grid);
+  mu_field.fill(mu);
+  SparseMatrix a = theta * ops.viscous_matrix(ops.strain_weights(mu_field, ViscousForm::vector_laplacian), ViscousForm::vector_laplacian);
+  a.diagonal() += rho * ops.layout().face_volume() / dt;
+  const int nu = ops.layout().u_count(), nv = ops.layout().size() - nu;
+  sys.u_block = a.block(0, 0, nu, nu);
+  sys.v_block = a.block(nu, nu, nv, nv);
+  sys.cells = {s.grid.nx, s.grid.ny};
+  sys.u_shape = ops.layout().u_block();
+  sys.v_shape = ops.layout().v_block();
+  return sys;
+}
+
+}  // namespace
+
+TEST_CASE("SpdSolver solves the constant-coefficient systems by transforms, to CHOLMOD's solution", "[operators]") {
+  // Which of the setups' systems have a real-transform form: every one of a rectangle of
+  // walls or periodic sides; the outflow's u block and every axisymmetric one (r-weighted)
+  // do not. The periodic box is transformed in both directions; the others along x, but
+  // the 14 x 12 box along y (transform lengths 28 = 4 x 7 against 24 = 8 x 3).
+  struct Expect { bool pressure, u, v; };
+  const std::vector<Expect> expected{{true, true, true}, {true, true, true}, {true, false, true},
+                                     {true, true, true}, {false, false, false}, {true, true, true}};
+  const auto all = setups();
+  for (size_t n = 0; n < all.size(); ++n) {
+    INFO(all[n].name);
+    const StepSystems sys = step_systems(all[n]);
+    const std::vector<std::tuple<const char*, const SparseMatrix*, BlockShape, bool>> systems{
+        {"pressure", &sys.pressure, sys.cells, expected[n].pressure},
+        {"u", &sys.u_block, sys.u_shape, expected[n].u},
+        {"v", &sys.v_block, sys.v_shape, expected[n].v}};
+    for (const auto& [what, a, shape, fast] : systems) {
+      INFO(what);
+      SpdSolver transforms("transforms"), cholmod("cholmod");
+      transforms.set_block_shape(shape);
+      transforms.set_matrix(*a);
+      cholmod.set_matrix(*a);
+      Vector b = random_vector(static_cast<int>(a->rows()), 7);
+      if (std::string(what) == "pressure") b.array() -= b.mean();  // a divergence sums to zero
+      Vector x = Vector::Zero(b.size()), y = x;
+      transforms.solve(b, x);
+      cholmod.solve(b, y);
+      CHECK(transforms.uses_transforms() == fast);
+      CHECK(!cholmod.uses_transforms());
+      CHECK((x - y).lpNorm<Eigen::Infinity>() <= 1e-11 * y.lpNorm<Eigen::Infinity>());
+      CHECK((*a * x - b).norm() <= 1e-12 * b.norm() * a->diagonal().maxCoeff() / a->diagonal().minCoeff());
+      CHECK(transforms.factorizations() == (fast ? 0 : 1));
+    }
+  }
+  const auto pressure_solver = [&](size_t n) { return SeparableSolver::recognize(step_systems(all[n]).pressure, step_systems(all[n]).cells); };
+  CHECK(pressure_solver(1)->transforms_both());
+  CHECK((!pressure_solver(0)->transforms_both() && pressure_solver(0)->transforms_along_x()));
+  CHECK((!pressure_solver(5)->transforms_both() && !pressure_solver(5)->transforms_along_x()));
+}
+
+TEST_CASE("A variable-coefficient matrix is not taken for a separable one", "[operators]") {
+  const Setup s = setups()[0];
+  BoundaryConditions bc(s.grid, s.sides);
+  MacOperators ops(s.grid, bc);
+  Vector inv_m = ops.layout().face_volume().cwiseInverse();
+  SparseMatrix uniform = ops.projection_matrix_fast(inv_m);
+  REQUIRE(SeparableSolver::recognize(uniform, {s.grid.nx, s.grid.ny}));
+  CHECK_FALSE(SeparableSolver::recognize(uniform, {s.grid.ny, s.grid.nx}));  // the wrong shape
+  inv_m[static_cast<long>(inv_m.size()) / 3] *= 1.001;  // one face of another density
+  CHECK_FALSE(SeparableSolver::recognize(ops.projection_matrix_fast(inv_m), {s.grid.nx, s.grid.ny}));
 }
