@@ -7,6 +7,8 @@
 #include <optional>
 #include <random>
 
+#include "parallel.hpp"
+
 namespace fsiv {
 
 namespace {
@@ -172,6 +174,22 @@ std::unique_ptr<SeparableSolver> SeparableSolver::recognize(const SparseMatrix& 
   return std::unique_ptr<SeparableSolver>(new SeparableSolver(f));
 }
 
+std::vector<void*> SeparableSolver::plan_halves(bool along_x, int kind_code) {
+  // The lines' transforms in two halves, each its own plan: the halves run on two
+  // threads, and one thread runs the same plans, so the bits do not depend on the count.
+  const int mx = form_.shape.mx, my = form_.shape.my;
+  int n[1] = {along_x ? mx : my};
+  fftw_r2r_kind kind = static_cast<fftw_r2r_kind>(kind_code);
+  const int lines = along_x ? my : mx, stride = along_x ? 1 : mx, dist = along_x ? mx : 1;
+  std::vector<void*> plans;
+  for (const auto& [first, count] : {std::pair{0, lines / 2}, std::pair{lines / 2, lines - lines / 2}}) {
+    double* part = work_.data() + static_cast<std::ptrdiff_t>(first) * dist;
+    plans.push_back(fftw_plan_many_r2r(1, n, count, part, nullptr, stride, dist, part, nullptr, stride, dist, &kind, FFTW_ESTIMATE));
+    if (!plans.back()) throw std::runtime_error("SeparableSolver: FFTW could not plan the transforms");
+  }
+  return plans;
+}
+
 SeparableSolver::SeparableSolver(const Form& f) : form_(f) {
   const int mx = f.shape.mx, my = f.shape.my;
   const Plan plan = *plan_for(f);
@@ -188,8 +206,8 @@ SeparableSolver::SeparableSolver(const Form& f) : form_(f) {
         const double lambda = f.c + f.ax * dx.eigenvalues[static_cast<size_t>(i)] + f.by * dy.eigenvalues[static_cast<size_t>(j)];
         inverse_eigenvalues_[j * mx + i] = lambda > 0.0 ? 1.0 / (lambda * norm) : 0.0;  // the null mode of a pinned problem
       }
-    forward_ = fftw_plan_r2r_2d(my, mx, work_.data(), work_.data(), dy.forward, dx.forward, FFTW_ESTIMATE);
-    backward_ = fftw_plan_r2r_2d(my, mx, work_.data(), work_.data(), dy.backward, dx.backward, FFTW_ESTIMATE);
+    forward_ = {plan_halves(true, dx.forward), plan_halves(false, dy.forward)};
+    backward_ = {plan_halves(false, dy.backward), plan_halves(true, dx.backward)};
   } else {
     // Transformed along one direction (t), each mode k is a tridiagonal system along the
     // other (l): (c + a_t lambda_k + a_l (2 + end shifts)) on the diagonal, -a_l beside it,
@@ -218,28 +236,23 @@ SeparableSolver::SeparableSolver(const Form& f) : form_(f) {
         line_inverse_pivot_[m] = held ? 0.0 : 1.0 / pivot;
       }
     }
-    int n[1] = {nt};
-    fftw_r2r_kind forward = dt.forward, backward = dt.backward;
-    const int stride = along_x_ ? 1 : mx, dist = along_x_ ? mx : 1;
-    forward_ = fftw_plan_many_r2r(1, n, nl, work_.data(), nullptr, stride, dist, work_.data(), nullptr, stride, dist, &forward,
-                                  FFTW_ESTIMATE);
-    backward_ = fftw_plan_many_r2r(1, n, nl, work_.data(), nullptr, stride, dist, work_.data(), nullptr, stride, dist,
-                                   &backward, FFTW_ESTIMATE);
+    forward_ = {plan_halves(along_x_, dt.forward)};
+    backward_ = {plan_halves(along_x_, dt.backward)};
   }
-  if (!forward_ || !backward_) throw std::runtime_error("SeparableSolver: FFTW could not plan the transforms");
 }
 
 SeparableSolver::~SeparableSolver() {
   std::lock_guard<std::mutex> lock(planner_mutex());
-  if (forward_) fftw_destroy_plan(static_cast<fftw_plan>(forward_));
-  if (backward_) fftw_destroy_plan(static_cast<fftw_plan>(backward_));
+  for (const auto* stages : {&forward_, &backward_})
+    for (const auto& stage : *stages)
+      for (void* plan : stage) fftw_destroy_plan(static_cast<fftw_plan>(plan));
 }
 
 void SeparableSolver::solve_lines() const {
   const int mx = form_.shape.mx, my = form_.shape.my;
   const int nt = along_x_ ? mx : my, nl = along_x_ ? my : mx;
   const long mode_step = along_x_ ? 1 : mx, line_step = along_x_ ? mx : 1;
-  for (int k = 0; k < nt; ++k) {
+  parallel_for(nt, static_cast<std::ptrdiff_t>(nt) * nl, [&](std::ptrdiff_t k) {
     double* w = work_.data() + k * mode_step;
     const double* l = line_factor_.data() + static_cast<size_t>(k) * nl;
     const double* inverse_pivot = line_inverse_pivot_.data() + static_cast<size_t>(k) * nl;
@@ -248,7 +261,7 @@ void SeparableSolver::solve_lines() const {
     w[(nl - 1) * line_step] *= inverse_pivot[nl - 1];
     for (int p = nl - 2; p >= 0; --p)
       w[p * line_step] = (w[p * line_step] - line_off_ * w[(p + 1) * line_step]) * inverse_pivot[p];
-  }
+  });
 }
 
 void SeparableSolver::solve(const Vector& b, Vector& x) const {
@@ -259,13 +272,18 @@ void SeparableSolver::solve(const Vector& b, Vector& x) const {
   // add the constant that makes the pinned row hold: x_0 = sum(b) / delta.
   const double sum = form_.pin > 0 ? b.sum() : 0.0;
   work_[0] -= sum;
-  fftw_execute(static_cast<fftw_plan>(forward_));
+  auto execute = [&](const std::vector<std::vector<void*>>& stages) {
+    for (const auto& plans : stages)
+      parallel_for(static_cast<std::ptrdiff_t>(plans.size()), n,
+                   [&](std::ptrdiff_t k) { fftw_execute(static_cast<fftw_plan>(plans[static_cast<size_t>(k)])); });
+  };
+  execute(forward_);
   if (both_) {
     for (long m = 0; m < n; ++m) work_[static_cast<size_t>(m)] *= inverse_eigenvalues_[m];
   } else {
     solve_lines();
   }
-  fftw_execute(static_cast<fftw_plan>(backward_));
+  execute(backward_);
   x.resize(n);
   std::copy(work_.begin(), work_.end(), x.data());
   if (form_.pin > 0) x.array() += sum / form_.pin - x[0];

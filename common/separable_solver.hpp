@@ -18,6 +18,7 @@
 /// taken for one. The plans use FFTW_ESTIMATE: the same transforms every run, so runs and
 /// restarts repeat to the bit.
 #include <memory>
+#include <vector>
 
 #include "operators.hpp"
 
@@ -50,6 +51,7 @@ class SeparableSolver {
  private:
   explicit SeparableSolver(const Form& f);
   void solve_lines() const;
+  std::vector<void*> plan_halves(bool along_x, int kind_code);  ///< kind_code: an fftw_r2r_kind
   Form form_;
   bool both_ = false;    ///< both directions transformed (both periodic)
   bool along_x_ = true;  ///< otherwise: the transformed direction
@@ -60,8 +62,9 @@ class SeparableSolver {
   std::vector<double> line_factor_, line_inverse_pivot_;
   double line_off_ = 0.0, inverse_norm_ = 1.0;
   mutable std::vector<double> work_;
-  void* forward_ = nullptr;  ///< fftw_plan
-  void* backward_ = nullptr;
+  /// fftw_plan, in stages run one after the other; a stage's plans (each half of the
+  /// lines of one direction) run side by side.
+  std::vector<std::vector<void*>> forward_, backward_;
 };
 
 }  // namespace fsiv
