@@ -5,12 +5,14 @@
 ///   A = c I + ax (Lx (x) I) + by (I (x) Ly) [+ delta e0 e0^T],
 /// Lx, Ly the 1D stencils (-1, 2, -1) whose end rows carry the boundary: a Dirichlet
 /// value one spacing out (diagonal 2), half a spacing out (3: a reflected ghost), a
-/// zero-flux end half a spacing out (1), or a periodic wrap. Each such Lx is diagonal in
+/// zero-flux end half a spacing out (1), or a periodic wrap. Most such L are diagonal in
 /// one of FFTW's real transforms (DST-I, DST-II, DCT-II, DST-IV, DCT-IV, or the
-/// half-complex DFT), so x = V (Lambda)^-1 V^T b costs two 2D transforms, O(n log n):
-/// at 256^2 about a quarter of a CHOLMOD solve with a kept factor (common/README.md).
-/// delta is the pinned first cell of a pure-Neumann pressure (MacOperators): that solve
-/// is the zero-mean one shifted to the pinned system's own solution.
+/// half-complex DFT): one direction is transformed and each of its modes is then a
+/// tridiagonal system along the other, O(n log n) in all; both directions are
+/// transformed when both are periodic. At 256^2 a pressure solve costs about a third of
+/// a CHOLMOD solve with a kept factor (common/README.md). delta is the pinned first cell
+/// of a pure-Neumann pressure (MacOperators): that solve is the consistent one shifted to
+/// the pinned system's own solution.
 ///
 /// `recognize` checks the matrix itself, not the boundary conditions that made it: its
 /// entry count and its product with two random vectors must equal the stencil's, so a
