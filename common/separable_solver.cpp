@@ -163,6 +163,15 @@ std::unique_ptr<SeparableSolver> SeparableSolver::recognize(const SparseMatrix& 
   const bool px = f.x0 == End::periodic, py = f.y0 == End::periodic;
   const long links = 2L * ((mx - (px ? 0 : 1)) * static_cast<long>(my) + (my - (py ? 0 : 1)) * static_cast<long>(mx));
   if (a.nonZeros() != static_cast<long>(mx) * my + links) return nullptr;
+  // The diagonal first: a cheap refusal of the variable coefficients of a two-fluid
+  // step, whose matrix changes every step.
+  for (int j = 0; j < my; ++j)
+    for (int i = 0; i < mx; ++i) {
+      const double ex = i == 0 ? end_shift(f.x0) : i == mx - 1 ? end_shift(f.x1) : 0.0;
+      const double ey = j == 0 ? end_shift(f.y0) : j == my - 1 ? end_shift(f.y1) : 0.0;
+      const double expected = f.c + f.ax * (2.0 + ex) + f.by * (2.0 + ey) + (i == 0 && j == 0 ? f.pin : 0.0);
+      if (std::abs(a.coeff(k(i, j), k(i, j)) - expected) > 1e-11 * d) return nullptr;
+    }
   std::mt19937 random(20261221);
   std::uniform_real_distribution<double> uniform(-1.0, 1.0);
   for (int trial = 0; trial < 2; ++trial) {
