@@ -69,6 +69,14 @@ std::optional<Direction> direction(SeparableSolver::End e0, SeparableSolver::End
   return d;
 }
 
+/// The form's diagonal entry at (i, j), the pin included.
+double diagonal_of(const SeparableSolver::Form& f, int i, int j) {
+  const int mx = f.shape.mx, my = f.shape.my;
+  const double ex = i == 0 ? end_shift(f.x0) : i == mx - 1 ? end_shift(f.x1) : 0.0;
+  const double ey = j == 0 ? end_shift(f.y0) : j == my - 1 ? end_shift(f.y1) : 0.0;
+  return f.c + f.ax * (2.0 + ex) + f.by * (2.0 + ey) + (i == 0 && j == 0 ? f.pin : 0.0);
+}
+
 /// The form's product with v, as the matrix would give it.
 Vector apply(const SeparableSolver::Form& f, const Vector& v) {
   using End = SeparableSolver::End;
@@ -78,16 +86,13 @@ Vector apply(const SeparableSolver::Form& f, const Vector& v) {
   for (int j = 0; j < my; ++j)
     for (int i = 0; i < mx; ++i) {
       const int k = j * mx + i;
-      const double ex = i == 0 ? end_shift(f.x0) : i == mx - 1 ? end_shift(f.x1) : 0.0;
-      const double ey = j == 0 ? end_shift(f.y0) : j == my - 1 ? end_shift(f.y1) : 0.0;
-      double s = (f.c + f.ax * (2.0 + ex) + f.by * (2.0 + ey)) * v[k];
+      double s = diagonal_of(f, i, j) * v[k];
       if (i > 0 || px) s -= f.ax * v[i > 0 ? k - 1 : k + mx - 1];
       if (i < mx - 1 || px) s -= f.ax * v[i < mx - 1 ? k + 1 : k - mx + 1];
       if (j > 0 || py) s -= f.by * v[j > 0 ? k - mx : k + (my - 1) * mx];
       if (j < my - 1 || py) s -= f.by * v[j < my - 1 ? k + mx : k - (my - 1) * mx];
       y[k] = s;
     }
-  y[0] += f.pin * v[0];
   return y;
 }
 
@@ -166,12 +171,8 @@ std::unique_ptr<SeparableSolver> SeparableSolver::recognize(const SparseMatrix& 
   // The diagonal first: a cheap refusal of the variable coefficients of a two-fluid
   // step, whose matrix changes every step.
   for (int j = 0; j < my; ++j)
-    for (int i = 0; i < mx; ++i) {
-      const double ex = i == 0 ? end_shift(f.x0) : i == mx - 1 ? end_shift(f.x1) : 0.0;
-      const double ey = j == 0 ? end_shift(f.y0) : j == my - 1 ? end_shift(f.y1) : 0.0;
-      const double expected = f.c + f.ax * (2.0 + ex) + f.by * (2.0 + ey) + (i == 0 && j == 0 ? f.pin : 0.0);
-      if (std::abs(a.coeff(k(i, j), k(i, j)) - expected) > 1e-11 * d) return nullptr;
-    }
+    for (int i = 0; i < mx; ++i)
+      if (std::abs(a.coeff(k(i, j), k(i, j)) - diagonal_of(f, i, j)) > 1e-11 * d) return nullptr;
   std::mt19937 random(20261221);
   std::uniform_real_distribution<double> uniform(-1.0, 1.0);
   for (int trial = 0; trial < 2; ++trial) {

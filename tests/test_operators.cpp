@@ -254,7 +254,10 @@ TEST_CASE("SpdSolver solves the constant-coefficient systems by transforms, to C
       CHECK(transforms.factorizations() == (fast ? 0 : 1));
     }
   }
-  const auto pressure_solver = [&](size_t n) { return SeparableSolver::recognize(step_systems(all[n]).pressure, step_systems(all[n]).cells); };
+  const auto pressure_solver = [&](size_t n) {
+    const StepSystems sys = step_systems(all[n]);
+    return SeparableSolver::recognize(sys.pressure, sys.cells);
+  };
   CHECK(pressure_solver(1)->transforms_both());
   CHECK((!pressure_solver(0)->transforms_both() && pressure_solver(0)->transforms_along_x()));
   CHECK((!pressure_solver(5)->transforms_both() && !pressure_solver(5)->transforms_along_x()));
