@@ -100,12 +100,14 @@ void step_rows(benchmark::State& state, const Scene& sc) {
 
 }  // namespace
 
-// Rows: {cells across, kernel threads}.
-#define FSIV_ROWS ->ArgsProduct({{101, 201, 401}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime()
+// Rows: {cells across, kernel threads}. A fixed count of steps, so that the rows of one
+// size time the same steps whatever their thread count: the band's cells change as the
+// wall starts to move, and each change refactors the divergence-free fit's matrix.
+#define FSIV_ROWS ->ArgsProduct({{101, 201, 401}, {1, 2}})->Iterations(24)->Unit(benchmark::kMillisecond)->UseRealTime()
 BENCHMARK_CAPTURE(wall_step, none, std::string("none")) FSIV_ROWS;
 BENCHMARK_CAPTURE(wall_step, sls, std::string("sls")) FSIV_ROWS;
 BENCHMARK_CAPTURE(wall_step, zfm, std::string("zfm")) FSIV_ROWS;
-BENCHMARK_CAPTURE(disk_step, none, std::string("none"))->Args({256, 1})->Args({256, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(disk_step, sls, std::string("sls"))->Args({256, 1})->Args({256, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(disk_step, zfm, std::string("zfm"))->Args({256, 1})->Args({256, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(disk_step, none, std::string("none"))->Args({256, 1})->Args({256, 2})->Iterations(24)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(disk_step, sls, std::string("sls"))->Args({256, 1})->Args({256, 2})->Iterations(24)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(disk_step, zfm, std::string("zfm"))->Args({256, 1})->Args({256, 2})->Iterations(24)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_MAIN();
