@@ -15,6 +15,8 @@ int available_cores() { return std::max(1, omp_get_num_procs()); }
 
 int kernel_threads() { return threads; }
 
+bool in_parallel_region() { return omp_in_parallel() != 0; }
+
 std::ptrdiff_t min_parallel_cells() { return min_cells; }
 
 void set_kernel_threads(int n, std::ptrdiff_t min_loop_cells) {

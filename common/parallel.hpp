@@ -17,6 +17,7 @@
 /// other run had descheduled. Sleeping, they take 49 ms, and one run alone 42.6 ms
 /// (47 on one thread).
 #include <cstddef>
+#include <exception>
 
 #include "fields.hpp"
 
@@ -36,18 +37,56 @@ std::ptrdiff_t min_parallel_cells();
 void set_kernel_threads(int n, std::ptrdiff_t min_cells = default_min_parallel_cells);
 /// The cores the process may use.
 int available_cores();
+/// Whether the caller already runs on one of the kernels' threads: a loop there stays
+/// on that thread (no nested teams).
+bool in_parallel_region();
 
 /// f(k) for k in [0, n), split into contiguous blocks over the kernels' threads if the
 /// loop visits at least min_parallel_cells() cells in all.
 template <class F>
 void parallel_for(std::ptrdiff_t n, std::ptrdiff_t cells, F&& f) {
   const int threads = kernel_threads();
-  if (threads <= 1 || n < 2 || cells < min_parallel_cells()) {
+  if (threads <= 1 || n < 2 || cells < min_parallel_cells() || in_parallel_region()) {
     for (std::ptrdiff_t k = 0; k < n; ++k) f(k);
     return;
   }
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::ptrdiff_t k = 0; k < n; ++k) f(k);
+}
+
+/// first() and second() side by side on two of the kernels' threads (in turn on one):
+/// for two independent serial jobs, such as the fast sweeps extending a velocity's two
+/// components. Each job's own loops then run on its thread alone. An exception thrown
+/// by either is rethrown here, the first job's first.
+template <class F, class G>
+void parallel_invoke(F&& first, G&& second) {
+  if (kernel_threads() < 2 || in_parallel_region()) {
+    first();
+    second();
+    return;
+  }
+  std::exception_ptr failed[2];
+#pragma omp parallel sections num_threads(2)
+  {
+#pragma omp section
+    {
+      try {
+        first();
+      } catch (...) {
+        failed[0] = std::current_exception();
+      }
+    }
+#pragma omp section
+    {
+      try {
+        second();
+      } catch (...) {
+        failed[1] = std::current_exception();
+      }
+    }
+  }
+  for (const std::exception_ptr& e : failed)
+    if (e) std::rethrow_exception(e);
 }
 
 /// f(i, j) for every interior cell, rows split over the kernels' threads.

@@ -360,8 +360,8 @@ void SlsSolid::advance(const FluidState& state, double dt) {
     CellField ue = uc, ve = vc;  // the extended velocity
     {
       Stopwatch sw(timings_.velocity_extension);
-      tools_.extend(velocity_source, ue, band + depth, core_sweeps, true, radial);
-      tools_.extend(velocity_source, ve, band + depth, core_sweeps, true, axial);
+      parallel_invoke([&] { tools_.extend(velocity_source, ue, band + depth, core_sweeps, true, radial); },
+                      [&] { tools_.extend(velocity_source, ve, band + depth, core_sweeps, true, axial); });
     }
     if (b.spec.divergence_free_outside > 0) {
       Stopwatch sw(timings_.divergence_free);
@@ -386,8 +386,9 @@ void SlsSolid::advance(const FluidState& state, double dt) {
       Stopwatch sw(timings_.map_extension);
       const CellField map_source = shifted(map_from);
       const double reach = band + std::max(0.0, -map_from);  // from the core: as far out as the velocity
-      tools_.extend(map_source, b.xi_x, reach, core_sweeps, true, radial);  // linear: the map's gradient is the strain
-      tools_.extend(map_source, b.xi_y, reach, core_sweeps, true, axial);
+      // Linear: the map's gradient is the strain.
+      parallel_invoke([&] { tools_.extend(map_source, b.xi_x, reach, core_sweeps, true, radial); },
+                      [&] { tools_.extend(map_source, b.xi_y, reach, core_sweeps, true, axial); });
       // Beyond the band the map is not used: reset it there (X = x), instead of letting the
       // fluid's circulation wind it up without bound (the elastic-wall cavity's vortex took
       // it to non-finite values by t = 16.7).

@@ -11,6 +11,7 @@
 #include "divergence_free_band.hpp"
 #include "force_spreading.hpp"
 #include "mesh_generation.hpp"
+#include "parallel.hpp"
 #include "phase_timer.hpp"
 #include "patch_recovery.hpp"
 #include "restart_state.hpp"
@@ -279,8 +280,8 @@ void ZfmSolid::advance(const FluidState& state, double dt) {
       // kink would shear the outermost element layer by O(1).
       CellField ue = uc, ve = vc;
       const double band = 3 * std::max(grid_.dx, grid_.dy);
-      tools_.extend(b.phi_s, ue, band, 16, true);
-      tools_.extend(b.phi_s, ve, band, 16, true);
+      parallel_invoke([&] { tools_.extend(b.phi_s, ue, band, 16, true); },
+                      [&] { tools_.extend(b.phi_s, ve, band, 16, true); });
       if (b.spec.divergence_free_outside > 0)
         b.fit.apply(grid_, bc_, state.velocity, b.phi_s, b.spec.divergence_free_outside, ue, ve);
       std::vector<Point2> velocity(m.nodes());
