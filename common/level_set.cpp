@@ -71,8 +71,8 @@ void LevelSetTools::advect(CellField& phi, const VelocityAt& velocity, double t,
   ghosts(phi);
 }
 
-void LevelSetTools::reinit_rate(const CellField& phi, const CellField& phi0, const CellField& distance0, CellField& rate,
-                                const CellRegion* region) const {
+void LevelSetTools::reinit_rate(const CellField& phi, const CellField& phi0, const CellField& distance0,
+                                const CellField& speed, CellField& rate, const CellRegion* region) const {
   const double h = grid_.min_spacing();
   parallel_for_each_cell(grid_, region, [&](int i, int j) {
     if (!std::isnan(distance0(i, j))) {  // next to the interface: Russo-Smereka
@@ -81,9 +81,7 @@ void LevelSetTools::reinit_rate(const CellField& phi, const CellField& phi0, con
     }
     double xm, xp, ym, yp;
     weno_gradients(phi, grid_, i, j, xm, xp, ym, yp);
-    double gx = (phi0(i + 1, j) - phi0(i - 1, j)) / (2 * grid_.dx), gy = (phi0(i, j + 1) - phi0(i, j - 1)) / (2 * grid_.dy);
-    double denominator = std::sqrt(phi0(i, j) * phi0(i, j) + (gx * gx + gy * gy) * h * h);
-    double s = denominator > 0 ? phi0(i, j) / denominator : 0.0;  // flat zero: nothing to move
+    const double s = speed(i, j);
     rate(i, j) = -s * (kernels::godunov_gradient(s, xm, xp, ym, yp) - 1.0);
   });
 }
@@ -104,16 +102,24 @@ void LevelSetTools::reinitialize(CellField& phi, int iterations, bool subcell_fi
                              std::fabs(p - phi0(i, j - 1)) / grid_.dy, 1e-12});
     distance0(i, j) = p / slope;
   });
-  const double dtau = 0.5 * grid_.min_spacing();
-  CellField rate(grid_), start(grid_), stage(grid_);
+  // The smoothed sign phi0 / sqrt(phi0^2 + |grad phi0|^2 h^2) (Peng et al. 1999).
+  const double h = grid_.min_spacing();
+  CellField speed(grid_);
+  parallel_for_each_cell(grid_, region, [&](int i, int j) {
+    double gx = (phi0(i + 1, j) - phi0(i - 1, j)) / (2 * grid_.dx), gy = (phi0(i, j + 1) - phi0(i, j - 1)) / (2 * grid_.dy);
+    double denominator = std::sqrt(phi0(i, j) * phi0(i, j) + (gx * gx + gy * gy) * h * h);
+    speed(i, j) = denominator > 0 ? phi0(i, j) / denominator : 0.0;  // flat zero: nothing to move
+  });
+  // Heun's method (RK2, TVD) in pseudo-time steps of h / 2. The stage equals phi outside
+  // the region, which the iterations do not change: it is copied once.
+  const double dtau = 0.5 * h;
+  CellField rate(grid_), stage = phi;
   for (int it = 0; it < iterations; ++it) {
-    start = phi;
-    stage = phi;
-    reinit_rate(phi, phi0, distance0, rate, region);
-    parallel_for_each_cell(grid_, region, [&](int i, int j) { stage(i, j) = start(i, j) + dtau * rate(i, j); });
+    reinit_rate(phi, phi0, distance0, speed, rate, region);
+    parallel_for_each_cell(grid_, region, [&](int i, int j) { stage(i, j) = phi(i, j) + dtau * rate(i, j); });
     bc_.fill_ghosts(stage);
-    reinit_rate(stage, phi0, distance0, rate, region);
-    parallel_for_each_cell(grid_, region, [&](int i, int j) { phi(i, j) = 0.5 * (start(i, j) + stage(i, j) + dtau * rate(i, j)); });
+    reinit_rate(stage, phi0, distance0, speed, rate, region);
+    parallel_for_each_cell(grid_, region, [&](int i, int j) { phi(i, j) = 0.5 * (phi(i, j) + stage(i, j) + dtau * rate(i, j)); });
     bc_.fill_ghosts(phi);
   }
 }

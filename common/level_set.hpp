@@ -77,8 +77,11 @@ class LevelSetTools {
  private:
   void transport_rate(const CellField& phi, const CellField& uc, const CellField& vc, CellField& rate,
                       const CellRegion* region) const;
-  void reinit_rate(const CellField& phi, const CellField& phi0, const CellField& distance0, CellField& rate,
-                   const CellRegion* region) const;
+  /// The re-initialization's rate: the Russo-Smereka fix where distance0 is a number,
+  /// -speed (|grad phi| - 1) elsewhere, speed the smoothed sign of phi0 (fixed over the
+  /// iterations, so computed once).
+  void reinit_rate(const CellField& phi, const CellField& phi0, const CellField& distance0, const CellField& speed,
+                   CellField& rate, const CellRegion* region) const;
   Grid grid_;
   BoundaryConditions bc_;
 };

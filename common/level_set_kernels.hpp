@@ -7,7 +7,11 @@
 namespace fsiv::kernels {
 
 /// WENO5 reconstruction of a one-sided derivative from the five one-sided differences
-/// v1..v5 of its upwind stencil (Jiang & Peng 2000, eq. 2.3-2.9 of their paper).
+/// v1..v5 of its upwind stencil (Jiang & Peng 2000, eq. 2.3-2.9 of their paper). The
+/// weights are invariant under a common scale of v1..v5 (eps scales with them), so the
+/// callers pass undivided differences and divide the result by the spacing once. The
+/// sixths are products with 1/6: the kernel's constant divisions were most of the cost
+/// of the re-initialization and the map's advection.
 inline double weno5(double v1, double v2, double v3, double v4, double v5) {
   double s1 = 13.0 / 12.0 * (v1 - 2 * v2 + v3) * (v1 - 2 * v2 + v3) + 0.25 * (v1 - 4 * v2 + 3 * v3) * (v1 - 4 * v2 + 3 * v3);
   double s2 = 13.0 / 12.0 * (v2 - 2 * v3 + v4) * (v2 - 2 * v3 + v4) + 0.25 * (v2 - v4) * (v2 - v4);
@@ -16,9 +20,10 @@ inline double weno5(double v1, double v2, double v3, double v4, double v5) {
   double a1 = 0.1 / ((s1 + eps) * (s1 + eps));
   double a2 = 0.6 / ((s2 + eps) * (s2 + eps));
   double a3 = 0.3 / ((s3 + eps) * (s3 + eps));
-  double p1 = v1 / 3 - 7 * v2 / 6 + 11 * v3 / 6;
-  double p2 = -v2 / 6 + 5 * v3 / 6 + v4 / 3;
-  double p3 = v3 / 3 + 5 * v4 / 6 - v5 / 6;
+  constexpr double sixth = 1.0 / 6.0;
+  double p1 = (2 * v1 - 7 * v2 + 11 * v3) * sixth;
+  double p2 = (-v2 + 5 * v3 + 2 * v4) * sixth;
+  double p3 = (2 * v3 + 5 * v4 - v5) * sixth;
   return (a1 * p1 + a2 * p2 + a3 * p3) / (a1 + a2 + a3);
 }
 
@@ -26,16 +31,15 @@ inline double weno5(double v1, double v2, double v3, double v4, double v5) {
 /// (q[3] is the point), spacing h.
 inline void weno5_derivatives(const double* q, double h, double& minus, double& plus) {
   double d[6];
-  for (int k = 0; k < 6; ++k) d[k] = (q[k + 1] - q[k]) / h;  // d[k] between q[k] and q[k+1]
-  minus = weno5(d[0], d[1], d[2], d[3], d[4]);
-  plus = weno5(d[5], d[4], d[3], d[2], d[1]);
+  for (int k = 0; k < 6; ++k) d[k] = q[k + 1] - q[k];  // d[k] between q[k] and q[k+1], undivided
+  minus = weno5(d[0], d[1], d[2], d[3], d[4]) / h;
+  plus = weno5(d[5], d[4], d[3], d[2], d[1]) / h;
 }
 
 /// The upwind WENO5 derivative only: backward if a >= 0, forward otherwise.
 inline double weno5_upwind(const double* q, double h, double a) {
-  if (a >= 0)
-    return weno5((q[1] - q[0]) / h, (q[2] - q[1]) / h, (q[3] - q[2]) / h, (q[4] - q[3]) / h, (q[5] - q[4]) / h);
-  return weno5((q[6] - q[5]) / h, (q[5] - q[4]) / h, (q[4] - q[3]) / h, (q[3] - q[2]) / h, (q[2] - q[1]) / h);
+  if (a >= 0) return weno5(q[1] - q[0], q[2] - q[1], q[3] - q[2], q[4] - q[3], q[5] - q[4]) / h;
+  return weno5(q[6] - q[5], q[5] - q[4], q[4] - q[3], q[3] - q[2], q[2] - q[1]) / h;
 }
 
 /// Godunov's |grad phi| for the re-initialization equation moving at sign s
