@@ -16,11 +16,16 @@ namespace {
 /// WENO5 one-sided derivatives of phi at (i, j) in x and y.
 void weno_gradients(const CellField& phi, const Grid& g, int i, int j, double& xm, double& xp, double& ym,
                     double& yp) {
-  double q[7];
-  for (int k = 0; k < 7; ++k) q[k] = phi(i - 3 + k, j);
-  kernels::weno5_derivatives(q, g.dx, xm, xp);
-  for (int k = 0; k < 7; ++k) q[k] = phi(i, j - 3 + k);
-  kernels::weno5_derivatives(q, g.dy, ym, yp);
+  double qx[7], qy[7], d[4];
+  for (int k = 0; k < 7; ++k) {
+    qx[k] = phi(i - 3 + k, j);
+    qy[k] = phi(i, j - 3 + k);
+  }
+  kernels::weno5_gradient(qx, qy, g.dx, g.dy, d);
+  xm = d[0];
+  xp = d[1];
+  ym = d[2];
+  yp = d[3];
 }
 
 double sign(double x) { return x > 0 ? 1.0 : (x < 0 ? -1.0 : 0.0); }
