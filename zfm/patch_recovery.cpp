@@ -36,32 +36,45 @@ void PatchRecovery::update(const TriangleMesh& m, const std::vector<std::vector<
     // Fit over a patch; widen to the two-ring if the node is on the boundary or the
     // normal matrix is poorly conditioned.
     auto fit = [&](const std::vector<int>& patch) -> bool {
-      double h = 0;
-      for (int e : patch) h = std::max(h, (centroid[e] - m.x[n]).norm());
-      if (patch.size() < 3 || h == 0) return false;
+      if (patch.size() < 3) return false;
+      double h2 = 0;
+      for (int e : patch) h2 = std::max(h2, (centroid[e] - m.x[n]).squaredNorm());
+      if (h2 == 0) return false;
+      const double inv_h = 1.0 / std::sqrt(h2);  // 1 / the largest distance (sqrt is monotone)
       // The normal matrix P^T P of the rows p_k = (1, dx_k, dy_k), summed directly.
-      Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+      double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
       for (int e : patch) {
-        const Point2 d = (centroid[e] - m.x[n]) / h;
-        const Eigen::Vector3d p(1.0, d.x(), d.y());
-        normal.noalias() += p * p.transpose();
+        const Point2 d = (centroid[e] - m.x[n]) * inv_h;
+        sx += d.x();
+        sy += d.y();
+        sxx += d.x() * d.x();
+        sxy += d.x() * d.y();
+        syy += d.y() * d.y();
       }
+      const double count = static_cast<double>(patch.size());
+      // Its first column's cofactors, and the determinant by them.
+      const double c0 = sxx * syy - sxy * sxy, c1 = sxy * sy - sx * syy, c2 = sx * sxy - sxx * sy;
+      const double det = count * c0 + sx * c1 + sy * c2;
       // Poorly conditioned: lambda_min < 1e-6 lambda_max. The matrix is positive
       // semi-definite, so lambda_min / lambda_max >= det / trace^3, and the eigenvalues
       // are needed only when that bound does not settle it (a flat patch).
-      const double trace = normal.trace();
-      if (normal.determinant() < 1e-6 * trace * trace * trace) {
+      const double trace = count + sxx + syy;
+      if (!(det > 0)) return false;
+      if (det < 1e-6 * trace * trace * trace) {
+        Eigen::Matrix3d normal;
+        normal << count, sx, sy, sx, sxx, sxy, sy, sxy, syy;
         Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
         eig.computeDirect(normal, Eigen::EigenvaluesOnly);
         if (eig.eigenvalues()(0) < 1e-6 * eig.eigenvalues()(2)) return false;
       }
-      // a = (P^T P)^-1 P^T s, so a0 = c . p_k s_k summed, c = (P^T P)^-1 e0: the weights.
-      const Eigen::Vector3d c = normal.ldlt().solve(Eigen::Vector3d::UnitX());
+      // a = (P^T P)^-1 P^T s, so a0 = c . p_k s_k summed, c = (P^T P)^-1 e0 (the first
+      // column of the symmetric inverse: cofactors over the determinant): the weights.
+      const double w0 = c0 / det, w1 = c1 / det, w2 = c2 / det;
       weights_[n].clear();
       weights_[n].reserve(patch.size());
       for (int e : patch) {
-        const Point2 d = (centroid[e] - m.x[n]) / h;
-        weights_[n].push_back({e, c(0) + c(1) * d.x() + c(2) * d.y()});
+        const Point2 d = (centroid[e] - m.x[n]) * inv_h;
+        weights_[n].push_back({e, w0 + w1 * d.x() + w2 * d.y()});
       }
       return true;
     };
