@@ -49,6 +49,7 @@ struct ResidualRows {
   VolumeMeasure measure = VolumeMeasure::nodal;
   bool axisymmetric = false;
   std::vector<double> v0, sqrt_v0, v;
+  std::vector<double> row_scale;  // a residual row's gradient factor: 1 / (3 sqrt(V0_n)), or 1 / sqrt(V0_e)
   std::vector<std::array<double, 6>> grads;
   double total = 0;
 
@@ -65,9 +66,11 @@ struct ResidualRows {
         v0[e] = v0e;
     }
     sqrt_v0.resize(v0.size());
+    row_scale.resize(v0.size());
     total = 0;
     for (size_t k = 0; k < v0.size(); ++k) {
       sqrt_v0[k] = v0[k] > 0 ? std::sqrt(v0[k]) : 0.0;
+      row_scale[k] = v0[k] > 0 ? 1.0 / ((nodal ? 3.0 : 1.0) * sqrt_v0[k]) : 0.0;
       total += v0[k];
     }
     v.resize(v0.size());
@@ -101,11 +104,12 @@ struct ResidualRows {
         for (int c = 0; c < 2; ++c) {
           const int d = dof[2 * m.tri[e][k] + c];
           if (d < 0) continue;
+          const double g = grads[e][2 * k + c];
           if (nodal) {
             for (int n : m.tri[e])
-              if (v0[n] > 0) visit(n, d, grads[e][2 * k + c] / 3 / sqrt_v0[n]);
+              if (v0[n] > 0) visit(n, d, g * row_scale[n]);
           } else {
-            visit(static_cast<int>(e), d, grads[e][2 * k + c] / sqrt_v0[e]);
+            visit(static_cast<int>(e), d, g * row_scale[e]);
           }
         }
   }
