@@ -2,7 +2,6 @@
 // XML for CI systems.
 #include <fmt/format.h>
 
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -32,7 +31,7 @@ struct GateResult {
   std::optional<double> raw;    ///< the metric before any divide_by
   std::string message;          ///< why it failed, or what was measured
   bool passed = false;
-  double seconds = 0;
+  double seconds = 0;  ///< the solver's wall time of the gate's runs (a shared run counts for each gate)
 };
 
 std::string slug(const std::string& name) {
@@ -59,12 +58,74 @@ double run_metric(const std::string& metric, bool blew_up, const RunFacts& f) {
   throw std::logic_error("gate metric '" + metric + "' has no run value");
 }
 
+/// The runs a gate reads, where it writes them (its folder `dir`).
+std::vector<RunRequest> gate_requests(const Gate& g, const std::string& dir) {
+  if (!g.ladder.empty()) return ladder_requests(g.scene, g.sets, {g.backend}, g.ladder, g.time, dir);
+  if (g.backend == "pair") return {{g.scene, "sls", dir + "/sls.h5", g.sets}, {g.scene, "zfm", dir + "/zfm.h5", g.sets}};
+  return {{g.scene, g.backend, dir + "/run.h5", g.sets}};
+}
+
+/// The outcomes of `req`, from the cache where it holds them (their files' paths then
+/// replace the requests'), the others run and added to it.
+std::vector<RunOutcome> cached_runs(std::vector<RunRequest>& req, const RunPolicy& policy, RunCache& runs) {
+  std::vector<RunOutcome> out(req.size());
+  std::vector<RunRequest> missing;
+  std::vector<size_t> missing_at;
+  for (size_t k = 0; k < req.size(); ++k) {
+    auto done = runs.find(run_key(req[k]));
+    if (done == runs.end()) {
+      missing.push_back(req[k]);
+      missing_at.push_back(k);
+      continue;
+    }
+    req[k].out = done->second.first;
+    out[k] = done->second.second;
+  }
+  std::vector<RunOutcome> made = missing.empty() ? std::vector<RunOutcome>{} : run_requests(missing, policy);
+  for (size_t m = 0; m < missing.size(); ++m) {
+    out[missing_at[m]] = made[m];
+    runs[run_key(missing[m])] = {missing[m].out, made[m]};
+  }
+  return out;
+}
+
+/// Every gate's runs in one batch, before any gate is evaluated, the largest first:
+/// gate by gate, the cores idled while a gate's largest run (a ladder's finest level)
+/// ran alone. A run two gates share is made once, in the first one's folder. A gate
+/// whose runs cannot be planned (its scene does not load) is left to report that itself.
+void make_all_runs(const std::vector<Gate>& gates, const std::string& dir, const RunPolicy& policy, RunCache& runs) {
+  std::vector<RunRequest> all;
+  std::map<std::string, bool> seen;
+  for (const Gate& g : gates) {
+    try {
+      for (RunRequest& r : gate_requests(g, dir + "/" + slug(g.name)))
+        if (seen.emplace(run_key(r), true).second) all.push_back(std::move(r));
+    } catch (const std::exception&) {
+      continue;
+    }
+  }
+  if (all.size() < 2) return;
+  std::vector<double> work(all.size());
+  for (size_t k = 0; k < all.size(); ++k) work[k] = estimated_work(all[k]);
+  std::vector<size_t> order(all.size());
+  for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return work[a] > work[b]; });
+  std::vector<RunRequest> sorted;
+  for (size_t k : order) {
+    sorted.push_back(all[k]);
+    std::filesystem::create_directories(std::filesystem::path(all[k].out).parent_path());
+  }
+  std::cerr << fmt::format("fsiv gate: {} runs, {} at a time, the largest first\n", sorted.size(), policy.jobs);
+  cached_runs(sorted, policy, runs);
+}
+
 GateResult evaluate(const Gate& g, const std::string& dir, const RunPolicy& policy, RunCache& runs) {
   GateResult res;
   std::filesystem::create_directories(dir);
   if (!g.ladder.empty()) {
     auto studies = run_ladders(g.scene, g.sets, {g.backend}, g.ladder, g.line, g.norm, g.time, dir, policy, &runs);
     const LadderStudy& s = studies.front();
+    for (const RunOutcome& o : s.runs) res.seconds += o.wall_s;
     if (!s.failure.empty()) {
       res.message = s.failure;
       return res;
@@ -77,8 +138,9 @@ GateResult evaluate(const Gate& g, const std::string& dir, const RunPolicy& poli
     return res;
   }
   if (g.backend == "pair") {
-    std::vector<RunRequest> req{{g.scene, "sls", dir + "/sls.h5", g.sets}, {g.scene, "zfm", dir + "/zfm.h5", g.sets}};
-    auto out = run_requests(req, policy);
+    std::vector<RunRequest> req = gate_requests(g, dir);
+    auto out = cached_runs(req, policy, runs);
+    res.seconds = out[0].wall_s + out[1].wall_s;
     for (size_t k = 0; k < out.size(); ++k)
       if (out[k].exit_code != exit_ok && out[k].exit_code != exit_check_failed) {
         res.message = "the " + req[k].backend + " run exited with " + std::to_string(out[k].exit_code) + ": " + out[k].log;
@@ -96,17 +158,10 @@ GateResult evaluate(const Gate& g, const std::string& dir, const RunPolicy& poli
     return res;
   }
   // Gates on the same scene, back-end and overrides share one run.
-  RunRequest req{g.scene, g.backend, dir + "/run.h5", g.sets};
-  const std::string key = run_key(req);
-  auto done = runs.find(key);
-  RunOutcome o;
-  if (done != runs.end()) {
-    req.out = done->second.first;
-    o = done->second.second;
-  } else {
-    o = run_requests({req}, {1, policy.reuse}).front();
-    runs[key] = {req.out, o};
-  }
+  std::vector<RunRequest> one = gate_requests(g, dir);
+  const RunOutcome o = cached_runs(one, {1, policy.reuse}, runs).front();
+  const RunRequest& req = one.front();
+  res.seconds = o.wall_s;
   if (o.exit_code == exit_bad_input || !std::filesystem::exists(req.out)) {
     res.message = "the run exited with " + std::to_string(o.exit_code) + ": " + o.log;
     return res;
@@ -151,19 +206,18 @@ int gate(const GateArgs& a) {
   std::string dir = a.out.empty() ? "gate-" + std::filesystem::path(a.file).stem().string() : a.out;
   std::vector<GateResult> results;
   int failures = 0;
-  if (!a.json) std::cout << fmt::format("{:<48} {:>12} {:>14} {:>6} {:>8}\n", "gate", "value", "bound", "", "time_s");
   std::map<std::string, size_t> by_name;
   RunCache runs;
+  make_all_runs(gates, dir, {a.jobs, !a.fresh}, runs);
+  if (!a.json) std::cout << fmt::format("{:<48} {:>12} {:>14} {:>6} {:>8}\n", "gate", "value", "bound", "", "run_s");
   for (const Gate& g : gates) {
     by_name[g.name] = results.size();
-    auto start = std::chrono::steady_clock::now();
     GateResult r;
     try {
       r = evaluate(g, dir + "/" + slug(g.name), {a.jobs, !a.fresh}, runs);
     } catch (const std::exception& e) {
       r.message = e.what();
     }
-    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     r.raw = r.value;
     if (!g.divide_by.empty() && r.value) {
       const GateResult& base = results[by_name.at(g.divide_by)];
@@ -235,7 +289,7 @@ CommandRunner add_gate_command(CLI::App& app) {
   c->add_option("file", a->file, "Gate file")->required()->check(CLI::ExistingFile);
   c->add_option("--junit", a->junit, "Also write JUnit XML here (one testcase per gate)");
   c->add_option("--out", a->out, "Folder for the gates' runs (default: gate-FILE-STEM)");
-  c->add_option("--jobs", a->jobs, "Runs at once within a gate (default: 2 on two or more cores, else 1)")->check(CLI::Range(1, 64));
+  c->add_option("--jobs", a->jobs, "Runs at once, the cores divided among them (default: 2 on two or more cores, else 1)")->check(CLI::Range(1, 64));
   c->add_flag("--json", a->json, "Print the results as JSON");
   c->add_flag("--fresh", a->fresh, "Run every gate's runs again even where OUT holds complete ones of the same scene");
   c->footer("Gate file format, metrics and bounds: compare/gate_file.hpp and the README.\n"

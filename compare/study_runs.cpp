@@ -176,13 +176,11 @@ std::string run_key(const RunRequest& r) {
   return key;
 }
 
-std::vector<LadderStudy> run_ladders(const std::string& scene, const std::vector<std::string>& sets,
-                                     const std::vector<std::string>& backends, const std::vector<int>& cells,
-                                     const std::string& line, const std::string& norm, double time,
-                                     const std::string& dir, const RunPolicy& policy, RunCache* cache) {
-  Scene base = load_scene(scene, sets);
-  std::vector<LadderLevel> levels = ladder_levels(base, cells);
+std::vector<RunRequest> ladder_requests(const std::string& scene, const std::vector<std::string>& sets,
+                                       const std::vector<std::string>& backends, const std::vector<int>& cells,
+                                       double time, const std::string& dir) {
   std::vector<RunRequest> requests;
+  const std::vector<LadderLevel> levels = ladder_levels(load_scene(scene, sets), cells);
   for (const auto& backend : backends)
     for (const LadderLevel& l : levels) {
       RunRequest r{scene, backend, dir + "/" + backend + "_" + std::to_string(l.cells) + ".h5", sets};
@@ -191,6 +189,25 @@ std::vector<LadderStudy> run_ladders(const std::string& scene, const std::vector
       r.sets.push_back("output.interval=0");
       requests.push_back(r);
     }
+  return requests;
+}
+
+double estimated_work(const RunRequest& r) {
+  try {
+    const Scene sc = load_scene(r.scene, r.sets);
+    const double nx = sc.grid.nx, ny = sc.grid.ny;
+    return nx * ny * std::max(nx, ny) * std::max(0.0, sc.t_end - sc.t_start);
+  } catch (const std::exception&) {  // the run reports it
+    return 0.0;
+  }
+}
+
+std::vector<LadderStudy> run_ladders(const std::string& scene, const std::vector<std::string>& sets,
+                                     const std::vector<std::string>& backends, const std::vector<int>& cells,
+                                     const std::string& line, const std::string& norm, double time,
+                                     const std::string& dir, const RunPolicy& policy, RunCache* cache) {
+  std::vector<LadderLevel> levels = ladder_levels(load_scene(scene, sets), cells);
+  std::vector<RunRequest> requests = ladder_requests(scene, sets, backends, cells, time, dir);
   std::vector<RunOutcome> outcomes(requests.size());
   std::vector<RunRequest> missing;
   std::vector<size_t> missing_at;

@@ -54,6 +54,17 @@ using RunCache = std::map<std::string, std::pair<std::string, RunOutcome>>;
 /// What makes two requests the same run: scene, back-end and overrides, in order.
 std::string run_key(const RunRequest& request);
 
+/// The runs of a ladder, back-end by back-end and level by level, as run_ladders makes
+/// them.
+std::vector<RunRequest> ladder_requests(const std::string& scene, const std::vector<std::string>& sets,
+                                       const std::vector<std::string>& backends, const std::vector<int>& cells,
+                                       double time, const std::string& dir);
+
+/// A run's work for ordering a batch, largest first: cells times cells across (the steps
+/// a unit of time takes at a fixed CFL number) times the simulated time. 0 if its scene
+/// does not load.
+double estimated_work(const RunRequest& request);
+
 /// One back-end's ladder: its runs' errors against its finest run, and the orders.
 struct LadderStudy {
   std::string backend;
