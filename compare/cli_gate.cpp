@@ -116,7 +116,11 @@ void make_all_runs(const std::vector<Gate>& gates, const std::string& dir, const
     std::filesystem::create_directories(std::filesystem::path(all[k].out).parent_path());
   }
   std::cerr << fmt::format("fsiv gate: {} runs, {} at a time, the largest first\n", sorted.size(), policy.jobs);
-  cached_runs(sorted, policy, runs);
+  try {
+    cached_runs(sorted, policy, runs);
+  } catch (const std::exception& e) {  // a child that cannot start: each gate then reports it for its own runs
+    std::cerr << "fsiv gate: the batch stopped (" << e.what() << "); each gate makes the runs it still needs\n";
+  }
 }
 
 GateResult evaluate(const Gate& g, const std::string& dir, const RunPolicy& policy, RunCache& runs) {
