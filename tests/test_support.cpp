@@ -144,8 +144,8 @@ std::string scratch_dir(const std::string& name) {
   return p.string();
 }
 
-std::array<double, 2> couette_errors(int cells, const std::string& backend, double solid_thickness,
-                                     const std::vector<std::string>& extra) {
+std::vector<double> couette_error_history(int cells, const std::string& backend, const std::vector<double>& times,
+                                          double solid_thickness, const std::vector<std::string>& extra) {
   std::vector<std::string> set{"grid.ny=" + std::to_string(cells), "grid.nx=" + std::to_string(std::max(4, cells / 8)),
                                "solid.backend=" + backend,
                                "solid.bodies.0.region.point=[0.0, " + num(solid_thickness) + "]"};
@@ -155,15 +155,21 @@ std::array<double, 2> couette_errors(int cells, const std::string& backend, doub
   CouetteSandwich exact;
   exact.Ls = solid_thickness;
   exact.Lf = 1.0 - solid_thickness;
-  std::array<double, 2> err{0, 0};
-  int k = 0;
-  for (double t_check : {4.0, 4.8}) {
+  std::vector<double> err;
+  for (double t_check : times) {
     while (sim.time() < t_check - 1e-12) sim.step(std::min(sim.next_dt(), t_check - sim.time()));
+    double e = 0;
     for (int j = 0; j < sim.grid().ny; ++j)
-      err[k] = std::max(err[k], std::fabs(sim.velocity().u(0, j) - exact.velocity(sim.grid().y_cell(j), sim.time())));
-    ++k;
+      e = std::max(e, std::fabs(sim.velocity().u(0, j) - exact.velocity(sim.grid().y_cell(j), sim.time())));
+    err.push_back(e);
   }
   return err;
+}
+
+std::array<double, 2> couette_errors(int cells, const std::string& backend, double solid_thickness,
+                                     const std::vector<std::string>& extra) {
+  const std::vector<double> e = couette_error_history(cells, backend, {4.0, 4.8}, solid_thickness, extra);
+  return {e[0], e[1]};
 }
 
 pid_t spawn_fsiv(const std::vector<std::string>& args, const std::string& out_path, const std::string& err_path) {

@@ -39,6 +39,9 @@ double order(double e_coarse, double e_fine, double refinement = 2.0);
 /// plus scene overrides: max |u - u_exact| / V at t = 4 and t = 4.8.
 std::array<double, 2> couette_errors(int cells, const std::string& backend, double solid_thickness = 0.5,
                                      const std::vector<std::string>& extra = {});
+/// The same at each of `times` (increasing), the step cut to land on each.
+std::vector<double> couette_error_history(int cells, const std::string& backend, const std::vector<double>& times,
+                                          double solid_thickness = 0.5, const std::vector<std::string>& extra = {});
 
 /// A prescribed rigid motion stepped to its scene's end: the largest max |sigma| / mu_s
 /// and |relative volume change| on the way, and the volume change at the end.

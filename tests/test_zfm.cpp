@@ -283,12 +283,20 @@ TEST_CASE("ZFM elastic-wall cavity, 33^2 to t = 40: the divergence-free fit of t
 }
 
 TEST_CASE("ZFM Couette sandwich: order >= 0.9 from 64 to 128 cells", "[zfm][long]") {
-  auto e64 = test::couette_errors(64, "zfm"), e128 = test::couette_errors(128, "zfm");
-  std::printf("Couette sandwich (ZFM)  cells   t = 4     t = 4.8   (|u - u_exact|max / V)\n");
-  std::printf("                          64  %.4f    %.4f\n", e64[0], e64[1]);
-  std::printf("                         128  %.4f    %.4f\n", e128[0], e128[1]);
-  std::printf("observed order               %.3f     %.3f\n", test::order(e64[0], e128[0]), test::order(e64[1], e128[1]));
-  for (int k = 0; k < 2; ++k) CHECK(test::order(e64[k], e128[k]) >= 0.9);
+  // The error sits at the interface and changes sign as the layer oscillates, so at one
+  // instant it can be near a zero: at t = 4.8 it read 1.4e-4 at 64 cells (4.6e-4 at 4.6,
+  // 9.4e-4 at 4.2), and the ratio of two such values is not the scheme's order. Its
+  // largest over t in [3.6, 4.8], every 0.2, is.
+  const std::vector<double> times{3.6, 3.8, 4.0, 4.2, 4.4, 4.6, 4.8};
+  const std::vector<double> e64 = test::couette_error_history(64, "zfm", times);
+  const std::vector<double> e128 = test::couette_error_history(128, "zfm", times);
+  std::printf("Couette sandwich (ZFM), |u - u_exact|max / V\n      t     64 cells    128 cells   order\n");
+  for (size_t k = 0; k < times.size(); ++k)
+    std::printf("  %5.1f    %.3e    %.3e   %.3f\n", times[k], e64[k], e128[k], test::order(e64[k], e128[k]));
+  const double worst64 = *std::max_element(e64.begin(), e64.end()), worst128 = *std::max_element(e128.begin(), e128.end());
+  std::printf("  largest  %.3e    %.3e   %.3f\n", worst64, worst128, test::order(worst64, worst128));
+  CHECK(test::order(worst64, worst128) >= 0.9);
+  CHECK(test::order(worst64, worst128) <= 2.5);
 }
 
 namespace {
