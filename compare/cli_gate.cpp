@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <set>
 #include <stdexcept>
 #include <nlohmann/json.hpp>
 
@@ -60,33 +61,10 @@ double run_metric(const std::string& metric, bool blew_up, const RunFacts& f) {
 
 /// The runs a gate reads, where it writes them (its folder `dir`).
 std::vector<RunRequest> gate_requests(const Gate& g, const std::string& dir) {
-  if (!g.ladder.empty()) return ladder_requests(g.scene, g.sets, {g.backend}, g.ladder, g.time, dir);
+  if (!g.ladder.empty())
+    return ladder_requests(g.scene, g.sets, {g.backend}, ladder_levels(load_scene(g.scene, g.sets), g.ladder), g.time, dir);
   if (g.backend == "pair") return {{g.scene, "sls", dir + "/sls.h5", g.sets}, {g.scene, "zfm", dir + "/zfm.h5", g.sets}};
   return {{g.scene, g.backend, dir + "/run.h5", g.sets}};
-}
-
-/// The outcomes of `req`, from the cache where it holds them (their files' paths then
-/// replace the requests'), the others run and added to it.
-std::vector<RunOutcome> cached_runs(std::vector<RunRequest>& req, const RunPolicy& policy, RunCache& runs) {
-  std::vector<RunOutcome> out(req.size());
-  std::vector<RunRequest> missing;
-  std::vector<size_t> missing_at;
-  for (size_t k = 0; k < req.size(); ++k) {
-    auto done = runs.find(run_key(req[k]));
-    if (done == runs.end()) {
-      missing.push_back(req[k]);
-      missing_at.push_back(k);
-      continue;
-    }
-    req[k].out = done->second.first;
-    out[k] = done->second.second;
-  }
-  std::vector<RunOutcome> made = missing.empty() ? std::vector<RunOutcome>{} : run_requests(missing, policy);
-  for (size_t m = 0; m < missing.size(); ++m) {
-    out[missing_at[m]] = made[m];
-    runs[run_key(missing[m])] = {missing[m].out, made[m]};
-  }
-  return out;
 }
 
 /// Every gate's runs in one batch, before any gate is evaluated, the largest first:
@@ -95,11 +73,11 @@ std::vector<RunOutcome> cached_runs(std::vector<RunRequest>& req, const RunPolic
 /// whose runs cannot be planned (its scene does not load) is left to report that itself.
 void make_all_runs(const std::vector<Gate>& gates, const std::string& dir, const RunPolicy& policy, RunCache& runs) {
   std::vector<RunRequest> all;
-  std::map<std::string, bool> seen;
+  std::set<std::string> seen;
   for (const Gate& g : gates) {
     try {
       for (RunRequest& r : gate_requests(g, dir + "/" + slug(g.name)))
-        if (seen.emplace(run_key(r), true).second) all.push_back(std::move(r));
+        if (seen.insert(run_key(r)).second) all.push_back(std::move(r));
     } catch (const std::exception&) {
       continue;
     }
@@ -117,7 +95,7 @@ void make_all_runs(const std::vector<Gate>& gates, const std::string& dir, const
   }
   std::cerr << fmt::format("fsiv gate: {} runs, {} at a time, the largest first\n", sorted.size(), policy.jobs);
   try {
-    cached_runs(sorted, policy, runs);
+    cached_runs(sorted, policy, &runs);
   } catch (const std::exception& e) {  // a child that cannot start: each gate then reports it for its own runs
     std::cerr << "fsiv gate: the batch stopped (" << e.what() << "); each gate makes the runs it still needs\n";
   }
@@ -143,7 +121,7 @@ GateResult evaluate(const Gate& g, const std::string& dir, const RunPolicy& poli
   }
   if (g.backend == "pair") {
     std::vector<RunRequest> req = gate_requests(g, dir);
-    auto out = cached_runs(req, policy, runs);
+    auto out = cached_runs(req, policy, &runs);
     res.seconds = out[0].wall_s + out[1].wall_s;
     for (size_t k = 0; k < out.size(); ++k)
       if (out[k].exit_code != exit_ok && out[k].exit_code != exit_check_failed) {
@@ -163,7 +141,7 @@ GateResult evaluate(const Gate& g, const std::string& dir, const RunPolicy& poli
   }
   // Gates on the same scene, back-end and overrides share one run.
   std::vector<RunRequest> one = gate_requests(g, dir);
-  const RunOutcome o = cached_runs(one, {1, policy.reuse}, runs).front();
+  const RunOutcome o = cached_runs(one, {1, policy.reuse}, &runs).front();
   const RunRequest& req = one.front();
   res.seconds = o.wall_s;
   if (o.exit_code == exit_bad_input || !std::filesystem::exists(req.out)) {

@@ -176,11 +176,32 @@ std::string run_key(const RunRequest& r) {
   return key;
 }
 
+std::vector<RunOutcome> cached_runs(std::vector<RunRequest>& requests, const RunPolicy& policy, RunCache* cache) {
+  std::vector<RunOutcome> out(requests.size());
+  std::vector<RunRequest> missing;
+  std::vector<size_t> missing_at;
+  for (size_t k = 0; k < requests.size(); ++k) {
+    auto done = cache ? cache->find(run_key(requests[k])) : RunCache::iterator{};
+    if (cache && done != cache->end()) {
+      requests[k].out = done->second.first;
+      out[k] = done->second.second;
+    } else {
+      missing.push_back(requests[k]);
+      missing_at.push_back(k);
+    }
+  }
+  std::vector<RunOutcome> made = run_requests(missing, policy);
+  for (size_t m = 0; m < missing.size(); ++m) {
+    out[missing_at[m]] = made[m];
+    if (cache) (*cache)[run_key(missing[m])] = {missing[m].out, made[m]};
+  }
+  return out;
+}
+
 std::vector<RunRequest> ladder_requests(const std::string& scene, const std::vector<std::string>& sets,
-                                       const std::vector<std::string>& backends, const std::vector<int>& cells,
+                                       const std::vector<std::string>& backends, const std::vector<LadderLevel>& levels,
                                        double time, const std::string& dir) {
   std::vector<RunRequest> requests;
-  const std::vector<LadderLevel> levels = ladder_levels(load_scene(scene, sets), cells);
   for (const auto& backend : backends)
     for (const LadderLevel& l : levels) {
       RunRequest r{scene, backend, dir + "/" + backend + "_" + std::to_string(l.cells) + ".h5", sets};
@@ -206,26 +227,9 @@ std::vector<LadderStudy> run_ladders(const std::string& scene, const std::vector
                                      const std::vector<std::string>& backends, const std::vector<int>& cells,
                                      const std::string& line, const std::string& norm, double time,
                                      const std::string& dir, const RunPolicy& policy, RunCache* cache) {
-  std::vector<LadderLevel> levels = ladder_levels(load_scene(scene, sets), cells);
-  std::vector<RunRequest> requests = ladder_requests(scene, sets, backends, cells, time, dir);
-  std::vector<RunOutcome> outcomes(requests.size());
-  std::vector<RunRequest> missing;
-  std::vector<size_t> missing_at;
-  for (size_t k = 0; k < requests.size(); ++k) {
-    auto done = cache ? cache->find(run_key(requests[k])) : RunCache::iterator{};
-    if (cache && done != cache->end()) {
-      requests[k].out = done->second.first;
-      outcomes[k] = done->second.second;
-    } else {
-      missing.push_back(requests[k]);
-      missing_at.push_back(k);
-    }
-  }
-  std::vector<RunOutcome> made = run_requests(missing, policy);
-  for (size_t m = 0; m < missing.size(); ++m) {
-    outcomes[missing_at[m]] = made[m];
-    if (cache) (*cache)[run_key(missing[m])] = {missing[m].out, made[m]};
-  }
+  const std::vector<LadderLevel> levels = ladder_levels(load_scene(scene, sets), cells);
+  std::vector<RunRequest> requests = ladder_requests(scene, sets, backends, levels, time, dir);
+  const std::vector<RunOutcome> outcomes = cached_runs(requests, policy, cache);
   std::vector<LadderStudy> studies;
   for (size_t b = 0; b < backends.size(); ++b) {
     LadderStudy s;

@@ -54,10 +54,15 @@ using RunCache = std::map<std::string, std::pair<std::string, RunOutcome>>;
 /// What makes two requests the same run: scene, back-end and overrides, in order.
 std::string run_key(const RunRequest& request);
 
-/// The runs of a ladder, back-end by back-end and level by level, as run_ladders makes
-/// them.
+/// The outcomes of `requests`: from the cache where it holds them (their files' paths
+/// then replace the requests'), the others run (run_requests) and added to it. A null
+/// cache runs them all.
+std::vector<RunOutcome> cached_runs(std::vector<RunRequest>& requests, const RunPolicy& policy, RunCache* cache);
+
+/// The runs of a ladder's levels, back-end by back-end and level by level, as
+/// run_ladders makes them.
 std::vector<RunRequest> ladder_requests(const std::string& scene, const std::vector<std::string>& sets,
-                                       const std::vector<std::string>& backends, const std::vector<int>& cells,
+                                       const std::vector<std::string>& backends, const std::vector<LadderLevel>& levels,
                                        double time, const std::string& dir);
 
 /// A run's work for ordering a batch, largest first: cells times cells across (the steps
