@@ -9,8 +9,8 @@
 
 namespace fsiv {
 
-void ExtrapolatedAdvection::subtract(const VelocityField& vel, VelocityField& accel) {
-  advection_.advective_term(vel, now_);
+void MusclAdvection::subtract_extrapolated(const VelocityField& vel, VelocityField& accel) {
+  advective_term(vel, now_);
   for (int j = 0; j < vel.u.nj(); ++j)
     for (int i = 0; i < vel.u.ni(); ++i) accel.u(i, j) -= have_prev_ ? 1.5 * now_.u(i, j) - 0.5 * prev_.u(i, j) : now_.u(i, j);
   for (int j = 0; j < vel.v.nj(); ++j)
@@ -19,12 +19,12 @@ void ExtrapolatedAdvection::subtract(const VelocityField& vel, VelocityField& ac
   have_prev_ = true;
 }
 
-void ExtrapolatedAdvection::write_state(Hdf5Group& state) const {
+void MusclAdvection::write_state(Hdf5Group& state) const {
   state.set_attribute("advection_have_previous", have_prev_ ? 1.0 : 0.0);
   if (have_prev_) write_state_field(state, "advection_previous", prev_);
 }
 
-void ExtrapolatedAdvection::read_state(const Hdf5Group& state) {
+void MusclAdvection::read_state(const Hdf5Group& state) {
   have_prev_ = read_state_number(state, "advection_have_previous") != 0.0;
   if (have_prev_) read_state_field(state, "advection_previous", prev_);
 }

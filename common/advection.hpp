@@ -10,7 +10,8 @@
 /// limiter drops to first order only at extrema. The stepper extrapolates N to n+1/2
 /// (Adams-Bashforth 2), which keeps the scheme second order in time.
 ///
-/// `NoAdvection` is the Stokes null object: it adds nothing and limits no time step.
+/// `NoAdvection` is the Stokes null object: it adds nothing, limits no time step and
+/// keeps no history.
 #include <limits>
 #include <memory>
 #include <string>
@@ -20,56 +21,52 @@
 
 namespace fsiv {
 
+/// The momentum equation's advective term, extrapolated to n+1/2 (Adams-Bashforth 2) and
+/// subtracted from the step's acceleration: accel -= 3/2 N(u^n) - 1/2 N(u^{n-1}). The
+/// first step, with no N(u^{n-1}) yet, takes N(u^n). Each implementation owns its history.
 class MomentumAdvection {
  public:
   virtual ~MomentumAdvection() = default;
+  /// True when the scene advects momentum (the advection phase is timed).
   virtual bool present() const = 0;
-  /// n = div(u u) on every face (ghosts of `vel` must be filled).
-  virtual void advective_term(const VelocityField& vel, VelocityField& n) const = 0;
+  /// accel -= 3/2 N(u^n) - 1/2 N(u^{n-1}) on every face (ghosts of `vel` must be filled).
+  virtual void subtract_extrapolated(const VelocityField& vel, VelocityField& accel) = 0;
   /// Eq. (29), first term: dx / (2 |u|max), with the wall speeds counted in |u|max.
   virtual double max_stable_dt(const VelocityField& vel, double wall_speed) const = 0;
+  /// The last step's N(u^n), which the next step extrapolates from (a restart).
+  virtual void write_state(Hdf5Group& state) const = 0;
+  virtual void read_state(const Hdf5Group& state) = 0;
 };
 
 class NoAdvection final : public MomentumAdvection {
  public:
   bool present() const override { return false; }
-  void advective_term(const VelocityField&, VelocityField&) const override {}
+  void subtract_extrapolated(const VelocityField&, VelocityField&) override {}
   double max_stable_dt(const VelocityField&, double) const override {
     return std::numeric_limits<double>::infinity();
   }
-};
-
-/// The advective term extrapolated to n+1/2 (Adams-Bashforth 2), subtracted from the
-/// step's acceleration: accel -= 3/2 N(u^n) - 1/2 N(u^{n-1}); the first step, with no
-/// N(u^{n-1}) yet, takes N(u^n). It holds the last step's N. With NoAdvection it
-/// subtracts zeros.
-class ExtrapolatedAdvection {
- public:
-  ExtrapolatedAdvection(const Grid& grid, const MomentumAdvection& advection)
-      : advection_(advection), now_(grid), prev_(grid) {}
-  void subtract(const VelocityField& vel, VelocityField& accel);
-  /// The last step's term N(u^n), which the next step extrapolates from (a restart).
-  void write_state(Hdf5Group& state) const;
-  void read_state(const Hdf5Group& state);
-
- private:
-  const MomentumAdvection& advection_;
-  VelocityField now_, prev_;
-  bool have_prev_ = false;
+  void write_state(Hdf5Group&) const override {}
+  void read_state(const Hdf5Group&) override {}
 };
 
 enum class SlopeLimiter { monotonized_central, none };
 
 class MusclAdvection final : public MomentumAdvection {
  public:
-  MusclAdvection(const Grid& grid, SlopeLimiter limiter) : grid_(grid), limiter_(limiter) {}
+  MusclAdvection(const Grid& grid, SlopeLimiter limiter) : grid_(grid), limiter_(limiter), now_(grid), prev_(grid) {}
   bool present() const override { return true; }
-  void advective_term(const VelocityField& vel, VelocityField& n) const override;
+  void subtract_extrapolated(const VelocityField& vel, VelocityField& accel) override;
   double max_stable_dt(const VelocityField& vel, double wall_speed) const override;
+  void write_state(Hdf5Group& state) const override;
+  void read_state(const Hdf5Group& state) override;
+  /// n = div(u u) on every face (ghosts of `vel` must be filled).
+  void advective_term(const VelocityField& vel, VelocityField& n) const;
 
  private:
   Grid grid_;
   SlopeLimiter limiter_;
+  VelocityField now_, prev_;  ///< N(u^n) and N(u^{n-1}), swapped each step
+  bool have_prev_ = false;
 };
 
 }  // namespace fsiv

@@ -1,12 +1,15 @@
 #pragma once
 /// \file phase_timer.hpp
 /// Named phases of one time step (Basilisk-style events) and their wall-clock timing.
-/// A phase that a scene does not build still appears, with zero time: the stepper times a
-/// phase only when its module is present (forces: body forces and surface tension;
-/// coupling: the solid's force on the fluid; interfaces: the fluid level sets; solid: the
-/// solid's advance; properties: rho and mu when interfaces move; advection: momentum).
+/// A phase that a scene does not build still appears, with zero time: the stepper calls
+/// every phase (an absent module is a null object that does nothing) but times only the
+/// phases the scene declares, a set fixed when the simulation is built (forces: body
+/// forces and surface tension; coupling: the solid's force on the fluid; interfaces: the
+/// fluid level sets; solid: the solid's advance; properties: rho and mu when interfaces
+/// move; advection: momentum).
 #include <array>
 #include <chrono>
+#include <optional>
 
 namespace fsiv {
 
@@ -16,6 +19,8 @@ constexpr std::array<const char*, phase_count> phase_names{"forces",    "couplin
                                                            "advection", "viscous",  "projection", "diagnostics"};
 
 using PhaseTimes = std::array<double, phase_count>;
+/// The phases a scene declares, by Phase.
+using PhaseSet = std::array<bool, phase_count>;
 
 /// Adds its lifetime, in seconds, to `sink`: a back-end's own split of its phases.
 class Stopwatch {
@@ -30,10 +35,17 @@ class Stopwatch {
   std::chrono::steady_clock::time_point start_;
 };
 
-/// A Stopwatch on one phase's slot of a step's times.
-class ScopedPhase : public Stopwatch {
+/// A Stopwatch on one phase's slot of a step's times; with `declared`, it times the phase
+/// only if the scene declares it (the slot of an absent module stays 0).
+class ScopedPhase {
  public:
-  ScopedPhase(PhaseTimes& times, Phase p) : Stopwatch(times[static_cast<int>(p)]) {}
+  ScopedPhase(PhaseTimes& times, Phase p) { watch_.emplace(times[static_cast<int>(p)]); }
+  ScopedPhase(PhaseTimes& times, Phase p, const PhaseSet& declared) {
+    if (declared[static_cast<int>(p)]) watch_.emplace(times[static_cast<int>(p)]);
+  }
+
+ private:
+  std::optional<Stopwatch> watch_;
 };
 
 }  // namespace fsiv

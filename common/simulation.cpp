@@ -42,38 +42,6 @@ std::string StableDtTerms::limiting() const {
   return name;
 }
 
-namespace {
-
-std::vector<double> solid_record(const SolidDiagnostics& d) {
-  std::vector<double> r;
-  for (const SolidFigure& f : solid_figures()) r.push_back(d.*f.member);
-  r.insert(r.end(), d.extra.begin(), d.extra.end());
-  return r;
-}
-
-}  // namespace
-
-const std::vector<SolidFigure>& solid_figures() {
-  using C = SolidColumn;
-  using D = SolidDiagnostics;
-  static const std::vector<SolidFigure> table{
-      {C::volume, "solid_volume", &D::volume, "L^2 planar (per unit depth), L^3 axisymmetric"},
-      {C::volume_change, "solid_volume_change", &D::volume_change, "1"},
-      {C::volume_change_det, "solid_volume_change_det", &D::volume_change_det, "1"},
-      {C::max_velocity_inside, "solid_max_velocity_inside", &D::max_velocity_inside, "L / T"},
-      {C::max_stress, "solid_max_stress", &D::max_stress, "M L^-1 T^-2"},
-      {C::elastic_energy, "solid_elastic_energy", &D::elastic_energy, "M L T^-2 planar (per unit depth), M L^2 T^-2 axisymmetric"},
-      {C::max_displacement, "solid_max_displacement", &D::max_displacement, "L"},
-      {C::max_stretch, "solid_max_stretch", &D::max_stretch, "1"}};
-  static const bool ordered = [] {
-    for (size_t k = 0; k < table.size(); ++k)
-      if (static_cast<size_t>(table[k].column) != k) return false;
-    return table.size() == static_cast<size_t>(C::count);
-  }();
-  if (!ordered) throw std::logic_error("solid_figures: the table is not in SolidColumn order");
-  return table;
-}
-
 const std::vector<std::string>& solid_column_names() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> n;
@@ -92,13 +60,19 @@ Simulation::Simulation(const Scene& scene, std::unique_ptr<SolidModel> solid)
       solid_(solid ? std::move(solid) : std::make_unique<NoSolid>()),
       advection_(make_advection(scene)),
       forces_(make_forces(scene)),
-      momentum_(grid_, *advection_),
       vel_(grid_), accel_(grid_),
       p_(grid_), rho_(grid_), mu_(grid_),
       viscous_(fluid_->uniform_viscosity() && ops_.laplacian_form_is_exact() ? ViscousForm::vector_laplacian
                                                                            : ViscousForm::strain_rate,
                ops_.layout().u_count(), ops_.layout().u_block(), ops_.layout().v_block()),
       t_(scene.t_start) {
+  declared_[static_cast<int>(Phase::forces)] = !forces_.empty() || fluid_->has_interfaces();
+  declared_[static_cast<int>(Phase::coupling)] = solid_->present();
+  declared_[static_cast<int>(Phase::interfaces)] = fluid_->has_interfaces();
+  declared_[static_cast<int>(Phase::solid)] = solid_->present();
+  declared_[static_cast<int>(Phase::properties)] = fluid_->properties_change();
+  declared_[static_cast<int>(Phase::advection)] = advection_->present();
+  for (Phase p : {Phase::viscous, Phase::projection, Phase::diagnostics}) declared_[static_cast<int>(p)] = true;
   if (prescribed()) {  // transport only: no flow to solve, no matrices to build
     set_prescribed_faces(t_);
     update_face_masses();  // for the kinetic energy
@@ -132,7 +106,7 @@ void Simulation::write_state(Hdf5Group& state) const {
   state.set_attribute("dt_current", dt_current_);
   write_state_field(state, "velocity", vel_);
   write_state_field(state, "pressure", p_);
-  momentum_.write_state(state);
+  advection_->write_state(state);
   viscous_.write_state(state);
   poisson_.write_state(state, "poisson");
   fluid_->write_state(state);
@@ -152,7 +126,7 @@ void Simulation::read_state(const Hdf5Group& state) {
   dt_current_ = read_state_number(state, "dt_current");
   read_state_field(state, "velocity", vel_);
   read_state_field(state, "pressure", p_);
-  momentum_.read_state(state);
+  advection_->read_state(state);
   fluid_->read_state(state);
   solid_->read_state(solid);
   dt_terms_.reset();
@@ -247,13 +221,13 @@ void Simulation::compute_forces(double t, VelocityField& accel, PhaseTimes* time
   accel.v.fill(0.0);
   PhaseTimes unused{};
   PhaseTimes& slots = times ? *times : unused;
-  if (!forces_.empty() || fluid_->has_interfaces()) {
-    ScopedPhase timer(slots, Phase::forces);
+  {
+    ScopedPhase timer(slots, Phase::forces, declared_);
     for (const auto& f : forces_) f->add(grid_, t, accel);
     fluid_->add_surface_tension(rho_, accel);
   }
-  if (solid_->present()) {
-    ScopedPhase timer(slots, Phase::coupling);
+  {
+    ScopedPhase timer(slots, Phase::coupling, declared_);
     solid_->add_coupling_force(FluidState{grid_, vel_, p_, rho_, t_}, accel);
   }
 }
@@ -283,29 +257,11 @@ void Simulation::set_prescribed_faces(double t) {
 
 StepRecord Simulation::step_prescribed(double dt) {
   StepRecord rec;
-  if (fluid_->has_interfaces()) {
-    ScopedPhase timer(rec.phase_s, Phase::interfaces);
-    const auto& f = *scene_.prescribed_velocity;
-    const bool steady = !f[0].uses_time() && !f[1].uses_time();
-    auto evaluate = [&](double t, CellField& uc, CellField& vc) {
-      for (int j = 0; j < grid_.ny; ++j)
-        for (int i = 0; i < grid_.nx; ++i) {
-          uc(i, j) = f[0](grid_.x_cell(i), grid_.y_cell(j), t);
-          vc(i, j) = f[1](grid_.x_cell(i), grid_.y_cell(j), t);
-        }
-    };
-    if (steady && prescribed_cells_.empty()) {  // a steady field is evaluated once
-      prescribed_cells_.assign(2, CellField(grid_));
-      evaluate(0.0, prescribed_cells_[0], prescribed_cells_[1]);
-    }
-    auto velocity_at = [&](double t, CellField& uc, CellField& vc) {
-      if (!steady) return evaluate(t, uc, vc);
-      uc = prescribed_cells_[0];
-      vc = prescribed_cells_[1];
-    };
-    fluid_->advance(velocity_at, t_, dt);
+  {
+    ScopedPhase timer(rec.phase_s, Phase::interfaces, declared_);
+    fluid_->advance([&](double t, CellField& uc, CellField& vc) { prescribed_cell_velocity(t, uc, vc); }, t_, dt);
   }
-  if (solid_->present()) {  // the solid moves with the midpoint velocity
+  if (solid_->present()) {  // the solid moves with the midpoint velocity, set on the faces for it alone
     ScopedPhase timer(rec.phase_s, Phase::solid);
     set_prescribed_faces(t_ + 0.5 * dt);
     solid_->advance(FluidState{grid_, vel_, p_, rho_, t_}, dt);
@@ -320,41 +276,56 @@ StepRecord Simulation::step_prescribed(double dt) {
     rec.max_velocity = std::max(vel_.u.max_abs(), vel_.v.max_abs());
     rec.kinetic_energy = kinetic_energy();
     rec.region_volumes = fluid_->region_volumes();
-    if (solid_->present()) rec.solid = solid_record(solid_->diagnostics(false));
+    rec.solid = solid_->step_figures();
   }
   return rec;
 }
 
+void Simulation::prescribed_cell_velocity(double t, CellField& uc, CellField& vc) {
+  const auto& f = *scene_.prescribed_velocity;
+  const bool steady = !f[0].uses_time() && !f[1].uses_time();
+  if (steady && !prescribed_cells_.empty()) {  // a steady field is evaluated once
+    uc = prescribed_cells_[0];
+    vc = prescribed_cells_[1];
+    return;
+  }
+  for (int j = 0; j < grid_.ny; ++j)
+    for (int i = 0; i < grid_.nx; ++i) {
+      uc(i, j) = f[0](grid_.x_cell(i), grid_.y_cell(j), t);
+      vc(i, j) = f[1](grid_.x_cell(i), grid_.y_cell(j), t);
+    }
+  if (steady) prescribed_cells_ = {uc, vc};
+}
+
 StepRecord Simulation::step(double dt) {
   const double dt_stable = stable_dt_terms().min();
-  if (prescribed()) {
-    StepRecord rec = step_prescribed(dt);
-    rec.dt_stable = dt_stable;
-    return rec;
-  }
-  StepRecord rec;
+  StepRecord rec = prescribed() ? step_prescribed(dt) : step_flow(dt);
   rec.dt_stable = dt_stable;
-  const VelocityLayout& layout = ops_.layout();
-  FluidState state{grid_, vel_, p_, rho_, t_};
+  return rec;
+}
+
+StepRecord Simulation::step_flow(double dt) {
+  StepRecord rec;
   compute_forces(t_ + 0.5 * dt, accel_, &rec.phase_s);
-  if (fluid_->has_interfaces()) {  // with u^n over the whole step (the SLS paper's sub-step 3)
-    ScopedPhase timer(rec.phase_s, Phase::interfaces);
+  {  // with u^n over the whole step (the SLS paper's sub-step 3)
+    ScopedPhase timer(rec.phase_s, Phase::interfaces, declared_);
     fluid_->advance([&](double, CellField& uc, CellField& vc) { cell_velocity(grid_, vel_, uc, vc); }, t_, dt);
   }
-  if (solid_->present()) {
-    ScopedPhase timer(rec.phase_s, Phase::solid);
-    solid_->advance(state, dt);
+  {
+    ScopedPhase timer(rec.phase_s, Phase::solid, declared_);
+    solid_->advance(FluidState{grid_, vel_, p_, rho_, t_}, dt);
   }
-  if (fluid_->properties_change()) {
+  if (fluid_->properties_change()) {  // moving interfaces: rho, mu and the matrices at n+1/2
     ScopedPhase timer(rec.phase_s, Phase::properties);
     update_properties();
   }
-  if (advection_->present()) {
-    ScopedPhase timer(rec.phase_s, Phase::advection);
-    momentum_.subtract(vel_, accel_);
+  {
+    ScopedPhase timer(rec.phase_s, Phase::advection, declared_);
+    advection_->subtract_extrapolated(vel_, accel_);
   }
   // Crank-Nicolson (theta = 1/2), after `startup_steps` backward-Euler steps (theta = 1).
   const double theta = steps_ < startup_steps || scene_.viscous_scheme == "backward_euler" ? 1.0 : 0.5;
+  const VelocityLayout& layout = ops_.layout();
   Vector U_old, U;
   {
     ScopedPhase timer(rec.phase_s, Phase::viscous);
@@ -377,7 +348,7 @@ StepRecord Simulation::step(double dt) {
     rec.max_velocity = std::max(vel_.u.max_abs(), vel_.v.max_abs());
     rec.kinetic_energy = 0.5 * rho_m_.dot(U.cwiseProduct(U));
     rec.region_volumes = fluid_->region_volumes();
-    if (solid_->present()) rec.solid = solid_record(solid_->diagnostics(false));
+    rec.solid = solid_->step_figures();
   }
   return rec;
 }

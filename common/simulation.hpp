@@ -112,7 +112,10 @@ class Simulation {
  private:
   void update_properties();
   void update_face_masses();
+  StepRecord step_flow(double dt);
   StepRecord step_prescribed(double dt);
+  /// The prescribed velocity at the cell centres at time t (a steady one is evaluated once).
+  void prescribed_cell_velocity(double t, CellField& uc, CellField& vc);
   void set_prescribed_faces(double t);
   /// F at time t: body forces and the solid's coupling force (the forces phase).
   /// Zeroes `accel` and adds each present force, timing it into `times` when given.
@@ -130,8 +133,8 @@ class Simulation {
   std::unique_ptr<SolidModel> solid_;
   std::unique_ptr<MomentumAdvection> advection_;
   BodyForces forces_;
+  PhaseSet declared_{};  ///< the phases this scene's modules make it pay for (timed)
 
-  ExtrapolatedAdvection momentum_;
   VelocityField vel_, accel_;
   CellField p_, rho_, mu_;
   std::vector<CellField> prescribed_cells_;  ///< a steady prescribed velocity at the cells

@@ -108,6 +108,9 @@ class SolidModel {
   /// Volume, its change, max |u| inside (at the last advance), max stress; the interface
   /// polylines too when asked (they cost a contour pass).
   virtual SolidDiagnostics diagnostics(bool with_interface) const = 0;
+  /// A step's record (StepRecord::solid): the solid_figures() of diagnostics(false) in
+  /// SolidColumn order, then the extra figures.
+  virtual std::vector<double> step_figures() const;
   /// Names of SolidDiagnostics::extra (time-series columns "solid_<name>"); none by default.
   virtual std::vector<std::string> extra_diagnostic_names() const { return {}; }
   /// The meshes `write` puts into a snapshot (none for an Eulerian back-end).
@@ -129,6 +132,7 @@ class NoSolid final : public SolidModel {
   void add_coupling_force(const FluidState&, VelocityField&) const override {}
   void advance(const FluidState&, double) override {}
   SolidDiagnostics diagnostics(bool) const override { return {}; }
+  std::vector<double> step_figures() const override { return {}; }
   void write(Hdf5Group&) const override {}
   void write_state(Hdf5Group&) const override {}
   void read_state(const Hdf5Group&) override {}
