@@ -67,19 +67,21 @@ if(BUILD_TESTING)
 endif()
 
 # The CMake package for downstream code: find_package(fsiv) gives fsiv::common (the fluid
-# solver, scenes, run files), fsiv::sls, fsiv::zfm (the two back-ends) and fsiv::metrics
-# (the comparison metrics), with their headers under include/fsiv.
+# solver, scenes, run files), fsiv::sls, fsiv::zfm (the two back-ends), fsiv::solids (their
+# registry: scene reading with both, make_solid) and fsiv::metrics (the comparison
+# metrics), with their headers under include/fsiv.
 set_target_properties(fsiv_common PROPERTIES EXPORT_NAME common)
 set_target_properties(fsiv_sls PROPERTIES EXPORT_NAME sls)
 set_target_properties(fsiv_zfm PROPERTIES EXPORT_NAME zfm)
+set_target_properties(fsiv_solids PROPERTIES EXPORT_NAME solids)
 set_target_properties(fsiv_metrics PROPERTIES EXPORT_NAME metrics)
-install(TARGETS fsiv_common fsiv_sls fsiv_zfm fsiv_metrics EXPORT fsivTargets
+install(TARGETS fsiv_common fsiv_sls fsiv_zfm fsiv_solids fsiv_metrics EXPORT fsivTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 foreach(dir common sls zfm)
   file(GLOB headers ${PROJECT_SOURCE_DIR}/${dir}/*.hpp)
   install(FILES ${headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/fsiv)
 endforeach()
-install(FILES compare/metrics.hpp compare/gate_file.hpp compare/ladder.hpp compare/run_comparison.hpp
+install(FILES compare/solid_factory.hpp compare/metrics.hpp compare/gate_file.hpp compare/ladder.hpp compare/run_comparison.hpp
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/fsiv)
 set(FSIV_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/fsiv)
 install(EXPORT fsivTargets NAMESPACE fsiv:: DESTINATION ${FSIV_CMAKE_DIR})

@@ -1,5 +1,7 @@
 #include "scene.hpp"
 
+#include "scene_table.hpp"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -21,178 +23,9 @@ SceneError::SceneError(const std::string& file, long line, const std::string& ke
 SceneError::SceneError(const std::string& file, const std::string& what)
     : std::runtime_error(file + ": " + what), line_(0) {}
 
-const std::vector<std::string>& solid_backend_names() {
-  static const std::vector<std::string> names{"none", "sls", "zfm"};
-  return names;
-}
 
 namespace {
 
-std::string join(const std::vector<std::string>& v) {
-  std::string s;
-  for (size_t k = 0; k < v.size(); ++k) s += (k ? ", " : "") + v[k];
-  return s;
-}
-
-long line_of(const toml::node* n) { return n ? static_cast<long>(n->source().begin.line) : 0; }
-
-/// One TOML table being read: remembers which keys were asked for, so that anything
-/// left over is reported as unknown.
-class Section {
- public:
-  Section(const toml::table& table, std::string path, const std::string& file)
-      : table_(table), path_(std::move(path)), file_(file) {}
-
-  std::string key(const std::string& k) const { return path_.empty() ? k : path_ + "." + k; }
-
-  [[noreturn]] void fail(const std::string& k, const std::string& what) const {
-    const toml::node* n = table_.get(k);
-    throw SceneError(file_, n ? line_of(n) : line_of(&table_), key(k), what);
-  }
-
-  const toml::node* get(const std::string& k) {
-    seen_.insert(k);
-    return table_.get(k);
-  }
-  bool has(const std::string& k) const { return table_.contains(k); }
-
-  const toml::node& require(const std::string& k) {
-    const toml::node* n = get(k);
-    if (!n) {
-      long line = line_of(&table_);
-      throw SceneError(file_, line > 0 ? line : 1, key(k), "required key is missing");
-    }
-    return *n;
-  }
-
-  double number(const toml::node& n, const std::string& k) const {
-    if (auto d = n.value_exact<double>()) {
-      if (!std::isfinite(*d)) fail(k, "must be a finite number, got " + std::to_string(*d));
-      return *d;
-    }
-    if (auto i = n.value_exact<int64_t>()) return static_cast<double>(*i);
-    fail(k, std::string("expected a number, got ") + type_name(n));
-  }
-  double number(const std::string& k) { return number(require(k), k); }
-  double number(const std::string& k, double fallback) {
-    const toml::node* n = get(k);
-    return n ? number(*n, k) : fallback;
-  }
-  std::optional<double> optional_number(const std::string& k) {
-    const toml::node* n = get(k);
-    if (!n) return std::nullopt;
-    return number(*n, k);
-  }
-  long integer(const std::string& k, std::optional<long> fallback = std::nullopt) {
-    const toml::node* n = fallback ? get(k) : &require(k);
-    if (!n) return *fallback;
-    if (auto i = n->value_exact<int64_t>()) return static_cast<long>(*i);
-    fail(k, std::string("expected an integer, got ") + type_name(*n));
-  }
-  bool boolean(const std::string& k, bool fallback) {
-    const toml::node* n = get(k);
-    if (!n) return fallback;
-    if (auto b = n->value_exact<bool>()) return *b;
-    fail(k, std::string("expected true or false, got ") + type_name(*n));
-  }
-  std::string string(const std::string& k, std::optional<std::string> fallback = std::nullopt) {
-    const toml::node* n = fallback ? get(k) : &require(k);
-    if (!n) return *fallback;
-    if (auto s = n->value_exact<std::string>()) return *s;
-    fail(k, std::string("expected a string, got ") + type_name(*n));
-  }
-  std::string choice(const std::string& k, const std::vector<std::string>& allowed,
-                     std::optional<std::string> fallback = std::nullopt) {
-    std::string s = string(k, fallback);
-    for (const auto& a : allowed)
-      if (a == s) return s;
-    fail(k, "unknown value '" + s + "'; valid: " + join(allowed));
-  }
-  Expression expression(const std::string& k, std::optional<std::string> fallback = std::nullopt) {
-    std::string text = string(k, fallback);
-    try {
-      return Expression(text);
-    } catch (const std::invalid_argument& e) {
-      fail(k, e.what());
-    }
-  }
-  std::array<double, 2> pair(const std::string& k) {
-    const toml::node& n = require(k);
-    const toml::array* a = n.as_array();
-    if (!a || a->size() != 2) fail(k, "expected an array of two numbers");
-    return {number((*a)[0], k), number((*a)[1], k)};
-  }
-  std::array<Expression, 2> expression_pair(const std::string& k) {
-    const toml::node& n = require(k);
-    const toml::array* a = n.as_array();
-    if (!a || a->size() != 2 || !(*a)[0].is_string() || !(*a)[1].is_string())
-      fail(k, "expected an array of two expression strings");
-    try {
-      return {Expression(*(*a)[0].value<std::string>()), Expression(*(*a)[1].value<std::string>())};
-    } catch (const std::invalid_argument& e) {
-      fail(k, e.what());
-    }
-  }
-  std::vector<std::array<double, 2>> pair_list(const std::string& k) {
-    const toml::node& n = require(k);
-    const toml::array* a = n.as_array();
-    if (!a) fail(k, "expected an array of [x, y] pairs");
-    std::vector<std::array<double, 2>> out;
-    for (const auto& item : *a) {
-      const toml::array* p = item.as_array();
-      if (!p || p->size() != 2) fail(k, "expected an array of [x, y] pairs");
-      out.push_back({number((*p)[0], k), number((*p)[1], k)});
-    }
-    return out;
-  }
-  Section table(const std::string& k, bool required) {
-    const toml::node* n = required ? &require(k) : get(k);
-    static const toml::table empty;
-    if (!n) return Section(empty, key(k), file_);
-    if (!n->is_table()) fail(k, std::string("expected a table, got ") + type_name(*n));
-    return Section(*n->as_table(), key(k), file_);
-  }
-  std::vector<Section> table_array(const std::string& k, bool required) {
-    const toml::node* n = required ? &require(k) : get(k);
-    std::vector<Section> out;
-    if (!n) return out;
-    const toml::array* a = n->as_array();
-    if (!a) fail(k, "expected an array of tables ([[" + key(k) + "]])");
-    for (size_t i = 0; i < a->size(); ++i) {
-      if (!(*a)[i].is_table()) fail(k, "expected an array of tables ([[" + key(k) + "]])");
-      out.emplace_back(*(*a)[i].as_table(), key(k) + "." + std::to_string(i), file_);
-    }
-    return out;
-  }
-  /// Throws for the first key that no reader asked for.
-  void finish() const {
-    for (auto&& [k, v] : table_) {
-      std::string name(k.str());
-      if (!seen_.count(name)) {
-        long line = static_cast<long>(k.source().begin.line);
-        throw SceneError(file_, line > 0 ? line : line_of(&v), key(name), "unknown key");
-      }
-    }
-  }
-
-  static const char* type_name(const toml::node& n) {
-    switch (n.type()) {
-      case toml::node_type::string: return "a string";
-      case toml::node_type::integer: return "an integer";
-      case toml::node_type::floating_point: return "a float";
-      case toml::node_type::boolean: return "a boolean";
-      case toml::node_type::array: return "an array";
-      case toml::node_type::table: return "a table";
-      default: return "a date or time";
-    }
-  }
-
- private:
-  const toml::table& table_;
-  std::string path_;
-  const std::string& file_;
-  std::set<std::string> seen_;
-};
 
 void apply_override(toml::table& root, const std::string& assignment, const std::string& file) {
   auto eq = assignment.find('=');
@@ -240,7 +73,7 @@ void apply_override(toml::table& root, const std::string& assignment, const std:
   }
 }
 
-ShapePtr read_shape(Section s, int depth = 0) {
+ShapePtr read_shape(SceneTable s, int depth = 0) {
   static const std::vector<std::string> kinds{"box",     "disk",  "ellipse",      "half_plane", "polygon",
                                               "union",   "intersection", "difference", "expression"};
   std::string type = s.choice("type", kinds);
@@ -263,7 +96,7 @@ ShapePtr read_shape(Section s, int depth = 0) {
     } else {
       if (depth > 16) s.fail("shapes", "shapes nest too deeply");
       std::vector<ShapePtr> parts;
-      for (Section& part : s.table_array("shapes", true)) parts.push_back(read_shape(part, depth + 1));
+      for (SceneTable& part : s.table_array("shapes", true)) parts.push_back(read_shape(part, depth + 1));
       ShapeSet op = type == "union" ? ShapeSet::union_of : type == "intersection" ? ShapeSet::intersection_of
                                                                                   : ShapeSet::difference_of;
       shape = make_combination(op, std::move(parts));
@@ -275,7 +108,7 @@ ShapePtr read_shape(Section s, int depth = 0) {
   return shape;
 }
 
-SideCondition read_side(Section s) {
+SideCondition read_side(SceneTable s) {
   SideCondition c;
   std::string type = s.choice("type", boundary_kind_names());
   c.kind = static_cast<BoundaryKind>(
@@ -319,12 +152,96 @@ double fluid_density_at(const Scene& sc, double x, double y) {
   return rho;
 }
 
-Scene read(const toml::table& root, const std::string& file) {
+/// A key left over in a table of the solid: another back-end's, or unknown. `where` is the
+/// table's path, `own` the back-end whose table it is ("" for [solid] or a body itself),
+/// `keys` each reader's keys at that level.
+std::function<std::string(const std::string&)> explain_solid_key(const std::string& where, const std::string& own,
+                                                                  const std::vector<std::set<std::string>>& keys,
+                                                                  const SolidSettingsReaders& solids) {
+  return [=, &keys, &solids](const std::string& key) -> std::string {
+    std::vector<std::string> owners, paths;
+    for (size_t r = 0; r < solids.size(); ++r)
+      if (keys[r].count(key)) {
+        owners.push_back(solids[r].backend);
+        paths.push_back(where + "." + solids[r].backend + "." + key);
+      }
+    if (owners.empty()) return "";
+    auto list = [](const std::vector<std::string>& v, const char* last) {
+      std::string out;
+      for (size_t k = 0; k < v.size(); ++k) out += (k == 0 ? "" : k + 1 == v.size() ? last : ", ") + v[k];
+      return out;
+    };
+    return "a key of the " + list(owners, " and ") + (owners.size() > 1 ? " back-ends" : " back-end") +
+           (own.empty() ? "" : ", not of " + own) + ": write it as " + list(paths, " or ");
+  };
+}
+
+/// [solid]: the shared keys, every back-end's own tables (each read and checked), and the
+/// bodies. The scene keeps the settings of solid.backend's back-end.
+void read_solid(SceneTable& solid, const SolidSettingsReaders& solids, Scene& sc) {
+  std::vector<std::string> names{"none"};
+  for (const auto& r : solids) names.push_back(r.backend);
+  sc.solid_backend = solid.choice("backend", names, "none");
+  sc.solid_coupling = solid.choice("coupling", {"conservative", "split"}, "conservative");
+  const toml::table nothing;
+  std::vector<SolidSettingsPtr> own(solids.size());
+  std::vector<std::set<std::string>> solid_keys(solids.size()), body_keys(solids.size());
+  std::vector<SceneTable> tables;
+  for (size_t r = 0; r < solids.size(); ++r) {
+    tables.push_back(solid.table(solids[r].backend, false));
+    own[r] = solids[r].read_solid(tables[r], sc);
+    if (solids[r].backend == sc.solid_backend) sc.solid_settings = own[r];
+    // The keys a reader reads: those it asks of an empty table.
+    SceneTable none(nothing, "", sc.file), body_none(nothing, "", sc.file);
+    solids[r].read_solid(none, sc);
+    solids[r].read_body(body_none, sc, *own[r]);
+    solid_keys[r] = none.asked();
+    body_keys[r] = body_none.asked();
+  }
+  for (size_t r = 0; r < solids.size(); ++r)
+    tables[r].finish(explain_solid_key("solid", solids[r].backend, solid_keys, solids));
+  // Which body holds each cell centre: bodies may touch, but not overlap (the coupling
+  // takes each cell's stress from one body).
+  std::vector<int> owner(static_cast<size_t>(sc.grid.nx) * sc.grid.ny, -1);
+  for (SceneTable& b : solid.table_array("bodies", sc.solid_backend != "none")) {
+    SolidBodySpec body;
+    body.name = b.string("name", "solid" + std::to_string(sc.solid_bodies.size()));
+    const toml::node& r = b.require("region");
+    body.region = r.is_string() ? make_expression_shape(b.expression("region")) : read_shape(b.table("region", true));
+    body.shear_modulus = b.number("shear_modulus");
+    if (!(body.shear_modulus > 0)) b.fail("shear_modulus", "must be > 0");
+    for (size_t k = 0; k < solids.size(); ++k) {
+      SceneTable t = b.table(solids[k].backend, false);
+      SolidSettingsPtr s = solids[k].read_body(t, sc, *own[k]);
+      t.finish(explain_solid_key(b.path(), solids[k].backend, body_keys, solids));
+      if (solids[k].backend == sc.solid_backend) body.settings = s;
+    }
+    const CellsInside in = cells_inside(sc.grid, *body.region);
+    if (in.cells.empty())
+      b.fail("region", "the body holds no cell centre: it lies outside the domain or is thinner than a cell");
+    for (size_t c : in.cells) {
+      int& o = owner[c];
+      if (o >= 0)
+        b.fail("region", fmt::format("overlaps body '{}' (at x = {:.6g}, y = {:.6g}): bodies may touch but not overlap",
+                                     sc.solid_bodies[static_cast<size_t>(o)].name, sc.grid.x_cell(static_cast<int>(c % sc.grid.nx)),
+                                     sc.grid.y_cell(static_cast<int>(c / sc.grid.nx))));
+      o = static_cast<int>(sc.solid_bodies.size());
+    }
+    body.density = fluid_density_at(sc, in.x, in.y);
+    b.finish(explain_solid_key(b.path(), "", body_keys, solids));
+    sc.solid_bodies.push_back(std::move(body));
+  }
+  if (sc.solid_backend != "none" && sc.solid_bodies.empty())
+    solid.fail("bodies", "a solid back-end needs at least one [[solid.bodies]] entry");
+  solid.finish(explain_solid_key("solid", "", solid_keys, solids));
+}
+
+Scene read(const toml::table& root, const std::string& file, const SolidSettingsReaders& solids) {
   Scene sc;
   sc.file = file;
-  Section top(root, "", file);
+  SceneTable top(root, "", file);
 
-  Section domain = top.table("domain", true);
+  SceneTable domain = top.table("domain", true);
   std::string coords = domain.choice("coordinates", {"planar", "axisymmetric"}, "planar");
   auto xr = domain.pair("x");
   auto yr = domain.pair("y");
@@ -333,7 +250,7 @@ Scene read(const toml::table& root, const std::string& file) {
   if (coords == "axisymmetric" && xr[0] < 0) domain.fail("x", "the radius cannot be negative");
   domain.finish();
 
-  Section grid = top.table("grid", true);
+  SceneTable grid = top.table("grid", true);
   long nx = grid.integer("nx"), ny = grid.integer("ny");
   if (nx < 4) grid.fail("nx", "needs at least 4 cells (got " + std::to_string(nx) + ")");
   if (ny < 4) grid.fail("ny", "needs at least 4 cells (got " + std::to_string(ny) + ")");
@@ -352,7 +269,7 @@ Scene read(const toml::table& root, const std::string& file) {
   sc.grid = Grid(static_cast<int>(nx), static_cast<int>(ny), xr[0], xr[1], yr[0], yr[1],
                  coords == "planar" ? Coordinates::planar : Coordinates::axisymmetric);
 
-  Section boundary = top.table("boundary", true);
+  SceneTable boundary = top.table("boundary", true);
   for (Side side : all_sides()) sc.boundary[static_cast<int>(side)] = read_side(boundary.table(to_string(side), true));
   boundary.finish();
   try {
@@ -361,7 +278,7 @@ Scene read(const toml::table& root, const std::string& file) {
     top.fail("boundary", e.what());
   }
 
-  Section physics = top.table("physics", false);
+  SceneTable physics = top.table("physics", false);
   sc.advection = physics.boolean("advection", true);
   sc.limiter = physics.choice("limiter", {"mc", "none"}, "mc");
   if (physics.has("gravity")) sc.gravity = physics.pair("gravity");
@@ -371,7 +288,7 @@ Scene read(const toml::table& root, const std::string& file) {
   auto fluids = top.table_array("fluids", true);
   if (fluids.empty()) top.fail("fluids", "at least one [[fluids]] entry is required");
   for (size_t k = 0; k < fluids.size(); ++k) {
-    Section& f = fluids[k];
+    SceneTable& f = fluids[k];
     FluidSpec spec;
     spec.name = f.string("name", "fluid" + std::to_string(k));
     spec.density = f.number("density");
@@ -391,7 +308,7 @@ Scene read(const toml::table& root, const std::string& file) {
     f.finish();
     sc.fluids.push_back(std::move(spec));
   }
-  Section interface = top.table("interface", false);
+  SceneTable interface = top.table("interface", false);
   sc.interface_half_width = interface.number("half_width", 1.5 * sc.grid.min_spacing());
   if (!(sc.interface_half_width > 0)) interface.fail("half_width", "must be > 0");
   sc.reinit_every = static_cast<int>(interface.integer("reinit_every", 2));
@@ -404,19 +321,19 @@ Scene read(const toml::table& root, const std::string& file) {
   sc.curvature = interface.choice("curvature", {"zero_contour", "cell"}, "zero_contour");
   interface.finish();
 
-  Section prescribed = top.table("prescribed", false);
+  SceneTable prescribed = top.table("prescribed", false);
   if (prescribed.has("u") || prescribed.has("v"))
     sc.prescribed_velocity = std::array<Expression, 2>{prescribed.expression("u"), prescribed.expression("v")};
   prescribed.finish();
   if (sc.prescribed_velocity && sc.fluids.size() < 2 && !top.has("solid"))
     top.fail("prescribed", "a prescribed velocity moves interfaces: the scene needs a second fluid or a solid");
 
-  Section initial = top.table("initial", false);
+  SceneTable initial = top.table("initial", false);
   sc.initial_u = initial.expression("u", "0");
   sc.initial_v = initial.expression("v", "0");
   initial.finish();
 
-  Section time = top.table("time", true);
+  SceneTable time = top.table("time", true);
   sc.t_start = time.number("start", 0.0);
   sc.t_end = time.number("end");
   if (sc.t_end < 0) time.fail("end", "the end time cannot be negative");
@@ -433,91 +350,25 @@ Scene read(const toml::table& root, const std::string& file) {
   sc.max_steps = time.integer("max_steps", 0);
   if (sc.max_steps < 0) time.fail("max_steps", "must be >= 0");
   bool bounded = sc.advection || sc.gravity || sc.forcing || sc.fluids.size() > 1 || sc.prescribed_velocity;
-  Section solid = top.table("solid", false);
-  sc.solid_backend = solid.choice("backend", solid_backend_names(), "none");
-  sc.solid_coupling = solid.choice("coupling", {"conservative", "split"}, "conservative");
-  sc.zfm.mesh_size = solid.number("mesh_size", 0.5);
-  if (!(sc.zfm.mesh_size >= 0.25 && sc.zfm.mesh_size <= 8)) solid.fail("mesh_size", "must be in [0.25, 8] fluid spacings");
-  sc.zfm.min_angle = solid.number("mesh_min_angle", 20.0);
-  if (!(sc.zfm.min_angle > 0 && sc.zfm.min_angle <= 30))
-    solid.fail("mesh_min_angle", "must be in (0, 30] degrees (the mesher's guaranteed range)");
-  sc.zfm.volume_correction = solid.boolean("volume_correction", true);
-  sc.zfm.remesh = solid.boolean("remesh", true);
-  sc.zfm.remesh_quality = solid.number("remesh_quality", 0.3);
-  if (!(sc.zfm.remesh_quality > 0 && sc.zfm.remesh_quality < 1)) solid.fail("remesh_quality", "must be in (0, 1)");
-  sc.zfm.fold_stretch = solid.number("fold_stretch", 20.0);
-  if (!(sc.zfm.fold_stretch == 0 || (sc.zfm.fold_stretch > 1 && sc.zfm.fold_stretch < 100)))
-    solid.fail("fold_stretch", "must be 0 (off) or in (1, 100): 100 stops the run (a torn solid)");
-  if (solid.has("velocity_extension"))
-    solid.fail("velocity_extension", "is gone: ZFM's boundary nodes read the velocity extended from phi_s < 0, as "
-                                     "\"interface\" did; \"core\" let the stiff wall's vibration grow (zfm_solid.hpp)");
-  sc.zfm.transfer = solid.choice("transfer", {"stress", "spread"}, "spread");
-  // Which body holds each cell centre: bodies may touch, but not overlap (the coupling
-  // takes each cell's stress from one body).
-  std::vector<int> owner(static_cast<size_t>(sc.grid.nx) * sc.grid.ny, -1);
-  for (Section& b : solid.table_array("bodies", sc.solid_backend != "none")) {
-    SolidBodySpec body;
-    body.name = b.string("name", "solid" + std::to_string(sc.solid_bodies.size()));
-    const toml::node& r = b.require("region");
-    body.region = r.is_string() ? make_expression_shape(b.expression("region")) : read_shape(b.table("region", true));
-    body.shear_modulus = b.number("shear_modulus");
-    if (!(body.shear_modulus > 0)) b.fail("shear_modulus", "must be > 0");
-    body.reference_refinement = static_cast<int>(b.integer("reference_refinement", 4));
-    if (body.reference_refinement < 1) b.fail("reference_refinement", "must be >= 1");
-    body.band_cells = static_cast<int>(b.integer("band_cells", 20));
-    if (body.band_cells < 2) b.fail("band_cells", "must be >= 2");
-    body.extend_from = b.choice("extend_from", {"interface", "core"}, "interface");
-    body.tracked_outside = b.number("tracked_outside", 0.7);
-    if (!(body.tracked_outside >= 0 && body.tracked_outside <= 0.5 * body.band_cells))
-      b.fail("tracked_outside", "must be in [0, band_cells / 2] (cells outside the interface)");
-    // The fit must stay inside the band the velocity is extended over: SLS's band_cells,
-    // ZFM's 3 cells (fitted 3 or 5 cells out, ZFM's nodes read the fluid's shear beyond the
-    // extension and the cavity wall crept). ZFM fits by default with the spread transfer;
-    // with the stress transfer, the paper's ZFM, it does not (zfm_solid.hpp).
-    const bool zfm = sc.solid_backend == "zfm";
-    const double fit_default = !zfm ? 5.0 : sc.zfm.transfer == "spread" ? 2.0 : 0.0;
-    const double fit_max = zfm ? 2.0 : body.band_cells;
-    body.divergence_free_outside = b.number("divergence_free_outside", fit_default);
-    if (!(body.divergence_free_outside == 0 ||
-          (body.divergence_free_outside >= 1 && body.divergence_free_outside <= fit_max)))
-      b.fail("divergence_free_outside", std::string("must be 0 (off) or in ") + (zfm ? "[1, 2] with zfm" : "[1, band_cells]") +
-                                            " (cells outside the interface)");
-    body.volume_correction = b.boolean("volume_correction", true);
-    const CellsInside in = cells_inside(sc.grid, *body.region);
-    if (in.cells.empty())
-      b.fail("region", "the body holds no cell centre: it lies outside the domain or is thinner than a cell");
-    for (size_t c : in.cells) {
-      int& o = owner[c];
-      if (o >= 0)
-        b.fail("region", fmt::format("overlaps body '{}' (at x = {:.6g}, y = {:.6g}): bodies may touch but not overlap",
-                                     sc.solid_bodies[static_cast<size_t>(o)].name, sc.grid.x_cell(static_cast<int>(c % sc.grid.nx)),
-                                     sc.grid.y_cell(static_cast<int>(c / sc.grid.nx))));
-      o = static_cast<int>(sc.solid_bodies.size());
-    }
-    body.density = fluid_density_at(sc, in.x, in.y);
-    b.finish();
-    sc.solid_bodies.push_back(std::move(body));
-  }
-  if (sc.solid_backend != "none" && sc.solid_bodies.empty())
-    solid.fail("bodies", "a solid back-end needs at least one [[solid.bodies]] entry");
-  solid.finish();
+  SceneTable solid = top.table("solid", false);
+  read_solid(solid, solids, sc);
   bounded = bounded || sc.solid_backend != "none";
   if (!bounded && !sc.dt_fixed && sc.dt_max == 0)
     time.fail("dt", "no term of eq. (29) bounds the step of this scene (Stokes, no force, no solid): set time.dt or time.dt_max");
   time.finish();
 
-  Section output = top.table("output", false);
+  SceneTable output = top.table("output", false);
   sc.output_interval = output.number("interval", 0.0);
   if (sc.output_interval < 0) output.fail("interval", "must be >= 0");
   sc.output_restart = output.boolean("restart", true);
   output.finish();
 
-  Section watchdog = top.table("watchdog", false);
+  SceneTable watchdog = top.table("watchdog", false);
   sc.max_velocity = watchdog.number("max_velocity", 1e6);
   if (!(sc.max_velocity > 0)) watchdog.fail("max_velocity", "must be > 0");
   watchdog.finish();
 
-  for (Section& r : top.table_array("reference", false)) {
+  for (SceneTable& r : top.table_array("reference", false)) {
     ReferenceProfile ref;
     ref.field = r.choice("field", {"u", "v"});
     ref.line = r.string("line");
@@ -539,7 +390,8 @@ Scene read(const toml::table& root, const std::string& file) {
 
 }  // namespace
 
-Scene parse_scene(const std::string& text, const std::string& name, const std::vector<std::string>& overrides) {
+Scene parse_scene(const std::string& text, const std::string& name, const std::vector<std::string>& overrides,
+                  const SolidSettingsReaders& solids) {
   toml::table root;
   try {
     root = toml::parse(text, name);
@@ -547,12 +399,13 @@ Scene parse_scene(const std::string& text, const std::string& name, const std::v
     throw SceneError(name, static_cast<long>(e.source().begin.line), "", std::string(e.description()));
   }
   for (const auto& o : overrides) apply_override(root, o, name);
-  Scene sc = read(root, name);
+  Scene sc = read(root, name, solids);
   return sc;
 }
 
-Scene load_scene_text(const std::string& text, const std::string& path, const std::vector<std::string>& overrides) {
-  Scene sc = parse_scene(text, path, overrides);
+Scene load_scene_text(const std::string& text, const std::string& path, const std::vector<std::string>& overrides,
+                      const SolidSettingsReaders& solids) {
+  Scene sc = parse_scene(text, path, overrides, solids);
   // Reference files are named relative to the repository data/ folder or the scene.
   for (auto& ref : sc.references) {
     if (!ref.file.empty() && ref.file[0] == '/') continue;
@@ -567,12 +420,12 @@ Scene load_scene_text(const std::string& text, const std::string& path, const st
   return sc;
 }
 
-Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides, const SolidSettingsReaders& solids) {
   std::ifstream in(path);
   if (!in) throw SceneError(path, "cannot read the scene file");
   std::stringstream ss;
   ss << in.rdbuf();
-  return load_scene_text(ss.str(), path, overrides);
+  return load_scene_text(ss.str(), path, overrides, solids);
 }
 
 }  // namespace fsiv

@@ -13,6 +13,7 @@
 
 #include "boundary.hpp"
 #include "shape.hpp"
+#include "solid_settings.hpp"
 
 namespace fsiv {
 
@@ -41,7 +42,7 @@ struct FluidSpec {
   double surface_tension = 0.0;
 };
 
-/// A solid body, in terms both back-ends read (SLS and ZFM).
+/// A solid body: the keys every back-end reads, and the running back-end's own.
 struct SolidBodySpec {
   std::string name;
   ShapePtr region;              ///< resting shape, signed distance (negative inside)
@@ -50,24 +51,8 @@ struct SolidBodySpec {
   /// model: the momentum equation sees the fluids' rho), so by default the density of the
   /// fluid at the body's deepest point at t = 0
   double density = 1.0;
-  int reference_refinement = 4; ///< SLS: phi0_s spacing = fluid spacing / this
-  int band_cells = 20;          ///< SLS: extension band outside the solid, in cells
-  /// SLS: where the velocity and the map are extended from (sls_solid.hpp): "core", the
-  /// cells where the solid's fraction chi is 1 (phi_s < -eps); "interface", the velocity
-  /// from phi_s < 0 and the map from phi_s < tracked_outside
-  std::string extend_from = "interface";
-  /// SLS, with extend_from = "interface": the map is extended from the cells with
-  /// phi_s < this * dx, so the first cells outside keep their advected map (0: from the
-  /// interface, the paper's rule)
-  double tracked_outside = 0.7;
-  /// In the cells with 0 <= phi_s < this * dx the solid moves with the divergence-free fit
-  /// of its extended velocity (divergence_free_band.hpp; 0: the extension itself): SLS's
-  /// map (default 5), ZFM's nodes (at most 2: ZFM extends its velocity 3 cells; default 2
-  /// with solid.transfer = "spread", 0 with "stress")
-  double divergence_free_outside = 5.0;
-  /// SLS: after each step, move the interface along its normal (in the map) so that the
-  /// enclosed volume equals the body's volume at t = 0 (off: the paper's method)
-  bool volume_correction = true;
+  /// The running back-end's keys of this body (its NAME = {...} table; solid_settings.hpp)
+  SolidSettingsPtr settings;
 };
 
 /// A centreline profile from published data to compare against at the end of a run.
@@ -125,38 +110,22 @@ struct Scene {
   /// chi B + F_sf as div(chi sigma) ("conservative") or chi div sigma - sigma . grad phi_s
   /// delta ("split", eq. 4 + eq. 20); the two agree to the discretization order.
   std::string solid_coupling = "conservative";
-  /// ZFM's mesh and its upkeep (zfm/zfm_solid.hpp); SLS ignores them.
-  struct ZfmSettings {
-    double mesh_size = 0.5;         ///< target element size, in fluid spacings
-    double min_angle = 20.0;        ///< degrees, the mesher's minimum-angle bound (<= 30)
-    bool volume_correction = true;  ///< minimize ||det A - 1||_2 after each advance
-    bool remesh = true;             ///< re-mesh when quality falls below remesh_quality
-    double remesh_quality = 0.3;    ///< 4 sqrt(3) area / sum of squared edges (1: equilateral)
-    /// After a re-mesh, the reference positions of the nodes of an element inverted or
-    /// stretched more than this against its transferred reference (the old mesh folded) are
-    /// smoothed (smooth_folded_reference, mesh_generation.hpp); 0: never
-    double fold_stretch = 20.0;
-    /// How the solid's stress reaches the fluid: "spread" (default), the elements' nodal
-    /// forces spread with the weights of the node velocity's interpolation, its adjoint
-    /// (force_spreading.hpp), or "stress", the paper's: the recovered nodal stress sampled
-    /// at the cells and taken through div(chi sigma) (solid_coupling.hpp)
-    std::string transfer = "spread";
-  } zfm;
+  /// The running back-end's keys of [solid.NAME] (solid_settings.hpp); none for "none".
+  SolidSettingsPtr solid_settings;
   std::vector<ReferenceProfile> references;
 };
 
-/// Reads `path`, applies `overrides` ("a.b=value"), validates. Throws SceneError.
-Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
+/// Reads `path`, applies `overrides` ("a.b=value"), validates; each solid back-end's keys
+/// are read by its reader in `solids` (compare/solid_factory.hpp wraps these with this
+/// build's back-ends). Throws SceneError.
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides, const SolidSettingsReaders& solids);
 /// load_scene of TOML text that was read from `path` (a run file's stored scene):
 /// reference files are found relative to it.
-Scene load_scene_text(const std::string& text, const std::string& path,
-                      const std::vector<std::string>& overrides = {});
+Scene load_scene_text(const std::string& text, const std::string& path, const std::vector<std::string>& overrides,
+                      const SolidSettingsReaders& solids);
 /// Parses and validates TOML text (reference files as written); `name` stands for the
 /// file in messages.
-Scene parse_scene(const std::string& text, const std::string& name,
-                  const std::vector<std::string>& overrides = {});
-
-/// Names accepted for solid.backend.
-const std::vector<std::string>& solid_backend_names();
+Scene parse_scene(const std::string& text, const std::string& name, const std::vector<std::string>& overrides,
+                  const SolidSettingsReaders& solids);
 
 }  // namespace fsiv

@@ -93,7 +93,7 @@ struct SnapshotMesh {
 class SolidModel {
  public:
   virtual ~SolidModel() = default;
-  /// "none", "sls" or "zfm".
+  /// The back-end's name, as solid.backend spells it ("none" for NoSolid).
   virtual std::string name() const = 0;
   virtual bool present() const = 0;
   /// Elastic-wave term of eq. (29), (dx / 3) sqrt(rho_s / mu_s), rho_s the lightest of

@@ -16,6 +16,7 @@
 #include "run_comparison.hpp"
 #include "study_runs.hpp"
 #include "scene.hpp"
+#include "solid_factory.hpp"
 
 namespace fsiv {
 
@@ -171,8 +172,12 @@ int pair(const PairArgs& a) {
     return exit_bad_input;
   }
   std::vector<RunRequest> requests;
-  for (const char* backend : {"sls", "zfm"}) requests.push_back({a.scene, backend, dir + "/" + backend + ".h5", a.sets});
-  if (!a.quiet && !a.json) std::cout << fmt::format("running {} with sls and zfm ({} at a time) into {}/\n", a.scene, a.jobs, dir);
+  const std::vector<SolidBackend>& pair = solid_backends();  // the registry's first two
+  for (size_t k = 0; k < 2; ++k)
+    requests.push_back({a.scene, pair.at(k).name(), dir + "/" + pair.at(k).name() + ".h5", a.sets});
+  if (!a.quiet && !a.json)
+    std::cout << fmt::format("running {} with {} and {} ({} at a time) into {}/\n", a.scene, pair.at(0).name(),
+                             pair.at(1).name(), a.jobs, dir);
   std::vector<RunOutcome> res;
   try {
     res = run_requests(requests, {a.jobs, !a.fresh});

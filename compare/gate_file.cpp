@@ -7,6 +7,7 @@
 #include <set>
 
 #include "scene.hpp"
+#include "solid_factory.hpp"
 
 namespace fsiv {
 
@@ -121,7 +122,9 @@ std::vector<Gate> read_gate_file(const std::string& path) {
       if (g.norm != "l1" && g.norm != "l2" && g.norm != "linf") fail("norm", "must be l1, l2 or linf");
       g.time = number("time").value_or(0.0);
     }
-    const std::vector<std::string> backends{"sls", "zfm", "none", "pair"};
+    std::vector<std::string> backends;
+    for (const SolidBackend& b : solid_backends()) backends.push_back(b.name());
+    backends.insert(backends.end(), {"none", "pair"});
     if (std::find(backends.begin(), backends.end(), g.backend) == backends.end())
       fail("backend", "'" + g.backend + "' is not one of " + joined(backends));
     const auto& valid = !g.ladder.empty() ? ladder_metrics() : g.backend == "pair" ? pair_metrics() : run_metrics();

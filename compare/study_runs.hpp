@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "ladder.hpp"
+#include "solid_factory.hpp"
 
 namespace fsiv {
 

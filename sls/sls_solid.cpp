@@ -43,11 +43,11 @@ SlsSolid::SlsSolid(const Scene& scene)
   if (split_coupling_ && grid_.axisymmetric())
     throw SceneError(scene.file, 0, "solid.coupling", "the split form is planar only; use \"conservative\"");
   for (const SolidBodySpec& spec : scene.solid_bodies) {
-    Body b{spec, CellField(grid_), CellField(grid_), CellField(grid_), {}, 0, 0, 0, 0, 0, {}, CellStress(grid_)};
-    b.fine_nx = grid_.nx * spec.reference_refinement;
-    b.fine_ny = grid_.ny * spec.reference_refinement;
-    b.fine_dx = grid_.dx / spec.reference_refinement;
-    b.fine_dy = grid_.dy / spec.reference_refinement;
+    Body b{spec, settings_as<SlsBodySettings>(spec.settings), CellField(grid_), CellField(grid_), CellField(grid_), {}, 0, 0, 0, 0, 0, {}, CellStress(grid_)};
+    b.fine_nx = grid_.nx * b.own.reference_refinement;
+    b.fine_ny = grid_.ny * b.own.reference_refinement;
+    b.fine_dx = grid_.dx / b.own.reference_refinement;
+    b.fine_dy = grid_.dy / b.own.reference_refinement;
     b.phi0.resize(static_cast<size_t>(b.fine_nx + 1) * (b.fine_ny + 1));
     // Across a periodic side the resting shape is the union of its periodic images, so a
     // body placed across the seam keeps the part beyond it (reference_distance wraps X).
@@ -96,7 +96,7 @@ void SlsSolid::update_signed_distance(Body& b, bool keep_far, double max_move) c
   // the reference shape (the soft disk in shear grew four islands by stretch 1.8): a cell
   // outside cannot come nearer to the solid in one step than the solid moves, so its
   // phi_s may fall by at most max_move.
-  const double far = 0.5 * b.spec.band_cells * grid_.min_spacing();
+  const double far = 0.5 * b.own.band_cells * grid_.min_spacing();
   parallel_for_each_cell(grid_, [&](int i, int j) {
     const double old = b.phi_s(i, j);
     if (keep_far && old > far) return;
@@ -116,7 +116,7 @@ void SlsSolid::update_signed_distance(Body& b, bool keep_far, double max_move) c
   });
   // phi0(X) is a distance only where the map is isometric. The re-initialization runs
   // over the band and a margin, where phi_s is read as a distance.
-  const double h = grid_.min_spacing(), reach = (b.spec.band_cells + 4) * h;
+  const double h = grid_.min_spacing(), reach = (b.own.band_cells + 4) * h;
   const CellRegion near = CellRegion::where(grid_, [&](int i, int j) { return std::fabs(b.phi_s(i, j)) < reach; });
   tools_.reinitialize(b.phi_s, 4, false, &near);
   if (!keep_far) return;
@@ -334,15 +334,15 @@ void SlsSolid::advance(const FluidState& state, double dt) {
   max_velocity_inside_ = 0.0;
   for (Body& b : bodies_) {
     max_velocity_inside_ = max_speed_inside(grid_, uc, vc, b.phi_s, max_velocity_inside_);
-    const double band = b.spec.band_cells * grid_.min_spacing();
-    const int sweeps = 2 * b.spec.band_cells;  // a cap: the extension stops when converged
+    const double band = b.own.band_cells * grid_.min_spacing();
+    const int sweeps = 2 * b.own.band_cells;  // a cap: the extension stops when converged
     // The extensions start from the solid's core, phi_s < -depth (sls_solid.hpp says why);
     // with extend_from = "interface", the velocity from phi_s < 0 and the map from
     // phi_s < tracked_outside.
     const double h = grid_.min_spacing();
-    const bool from_core = b.spec.extend_from == "core";
+    const bool from_core = b.own.extend_from == "core";
     const double depth = from_core ? core_depth(b) : 0.0;
-    const double map_from = from_core ? -depth : b.spec.tracked_outside * h;
+    const double map_from = from_core ? -depth : b.own.tracked_outside * h;
     auto shifted = [&](double by) {
       CellField f = b.phi_s;
       for_each_cell(grid_, [&](int i, int j) { f(i, j) -= by; });
@@ -363,9 +363,9 @@ void SlsSolid::advance(const FluidState& state, double dt) {
       parallel_invoke([&] { tools_.extend(velocity_source, ue, band + depth, core_sweeps, true, radial); },
                       [&] { tools_.extend(velocity_source, ve, band + depth, core_sweeps, true, axial); });
     }
-    if (b.spec.divergence_free_outside > 0) {
+    if (b.own.divergence_free_outside > 0) {
       Stopwatch sw(timings_.divergence_free);
-      b.fit.apply(grid_, bc_, state.velocity, velocity_source, b.spec.divergence_free_outside + depth / h,
+      b.fit.apply(grid_, bc_, state.velocity, velocity_source, b.own.divergence_free_outside + depth / h,
                   ue, ve);
     }
     auto velocity_at = [&](double, CellField& u, CellField& v) {
@@ -410,7 +410,7 @@ void SlsSolid::advance(const FluidState& state, double dt) {
     // lost the coarse droplet at its pinch-off (60.7 and 64.2 us), and 0.25 takes it
     // through at time.cfl 1, 0.95, 0.9 and 0.8 (data/README.md).
     update_signed_distance(b, true, umax * dt + 0.25 * grid_.min_spacing());
-    if (b.spec.volume_correction) restore_volume(b);
+    if (b.own.volume_correction) restore_volume(b);
   }
   for (size_t k = 0; k < bodies_.size(); ++k) refresh_stress(k);
 }
@@ -449,7 +449,7 @@ void SlsSolid::restore_volume(Body& b) const {
   // Only the interface's neighbourhood moves: the smeared band and two cells beyond it
   // inside, tapered to zero over two more (moved everywhere, a disk's map was dilated by
   // delta / r near its centre).
-  const double band = b.spec.band_cells * h, deep = eps_ + 4 * h;
+  const double band = b.own.band_cells * h, deep = eps_ + 4 * h;
   for_each_cell(grid_, [&](int i, int j) {
     const double w = std::clamp((b.phi_s(i, j) + deep) / (2 * h), 0.0, 1.0);
     if (b.phi_s(i, j) >= band || w == 0) return;

@@ -127,6 +127,7 @@
 #include "divergence_free_band.hpp"
 #include "level_set.hpp"
 #include "scene.hpp"
+#include "sls_settings.hpp"
 #include "solid_coupling.hpp"
 #include "solid_model.hpp"
 
@@ -164,6 +165,7 @@ class SlsSolid final : public SolidModel {
  private:
   struct Body {
     SolidBodySpec spec;
+    SlsBodySettings own;  ///< the body's sls = {...} keys
     CellField xi_x, xi_y, phi_s;
     std::vector<double> phi0;  ///< reference signed distance on the fine grid
     int fine_nx = 0, fine_ny = 0;

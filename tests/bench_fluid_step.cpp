@@ -12,6 +12,7 @@
 #include <benchmark/benchmark.h>
 
 #include "scene.hpp"
+#include "solid_factory.hpp"
 #include "simulation.hpp"
 
 using namespace fsiv;

@@ -97,7 +97,7 @@ bottom = { type = "free_slip" }
 top = { type = "free_slip" }
 [solid]
 backend = "zfm"
-remesh_quality = 0.45
+zfm = { remesh_quality = 0.45 }
 [[solid.bodies]]
 region = { type = "disk", center = [0.5, 0.5], radius = 0.2 }
 shear_modulus = 1.0
@@ -128,11 +128,11 @@ TEST_CASE("ZFM re-meshes a sheared disk and keeps its stress, and with re-meshin
 
   std::ostringstream err;
   auto* old = std::cerr.rdbuf(err.rdbuf());
-  int rc = cli_main({"run", sheared_disk_scene(dir), "--out", dir + "/run.h5", "--quiet", "--set", "solid.remesh=false"});
+  int rc = cli_main({"run", sheared_disk_scene(dir), "--out", dir + "/run.h5", "--quiet", "--set", "solid.zfm.remesh=false"});
   std::cerr.rdbuf(old);
   CHECK(rc == exit_blew_up);
   CHECK(err.str().find("quality") != std::string::npos);
-  CHECK(err.str().find("solid.remesh = false") != std::string::npos);
+  CHECK(err.str().find("solid.zfm.remesh = false") != std::string::npos);
   CHECK(std::filesystem::exists(dir + "/run.h5"));
 }
 

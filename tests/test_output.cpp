@@ -167,7 +167,9 @@ TEST_CASE("The XDMF sidecars show every cell field, and ZFM's mesh in a file of 
 }
 
 TEST_CASE("Each back-end's run file holds the solid figures of one table, each series with its unit", "[output]") {
-  for (const std::string backend : {"sls", "zfm"}) {
+  REQUIRE(solid_backends().size() >= 2);
+  for (const SolidBackend& entry : solid_backends()) {
+    const std::string backend = entry.name();
     INFO(backend);
     const std::string out = test::scratch_dir("figures_" + backend) + "/wall.h5";
     int code = -1;
@@ -191,6 +193,8 @@ TEST_CASE("Each back-end's run file holds the solid figures of one table, each s
       H5Aclose(attr);
       CHECK(unit == f.unit);
     }
+    for (const std::string& extra : entry.extra_series)  // the registry's names of its own figures
+      CHECK(series.has("solid_" + extra));
   }
 }
 

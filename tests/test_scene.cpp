@@ -10,7 +10,9 @@
 #include "catch.hpp"
 #include "cli.hpp"
 #include "run_writer.hpp"
+#include "sls_settings.hpp"
 #include "test_support.hpp"
+#include "zfm_settings.hpp"
 
 using namespace fsiv;
 namespace fs = std::filesystem;
@@ -99,40 +101,74 @@ TEST_CASE("Overrides set any key, and bad overrides are named", "[scene]") {
   CHECK(std::regex_search(error_of(base_scene, {"grid.nz=2"}), std::regex(R"(grid\.nz: unknown key)")));
   CHECK(std::regex_search(error_of(base_scene, {"gridnx"}), std::regex(R"(key=value)")));
   CHECK(std::regex_search(error_of(base_scene, {"solid.backend=fem"}), std::regex(R"(valid: none, sls, zfm)")));
-  CHECK(std::regex_search(error_of(base_scene, {"solid.fold_stretch=0.5"}), std::regex(R"(solid\.fold_stretch: must be 0 \(off\) or in \(1, 100\))")));
-  CHECK(parse_scene(base_scene, "good.toml", {"solid.transfer=\"spread\""}).zfm.transfer == "spread");
-  CHECK(std::regex_search(error_of(base_scene, {"solid.transfer=nodes"}), std::regex(R"(solid\.transfer: .*valid: stress, spread)")));
-  CHECK(std::regex_search(error_of(base_scene, {"solid.velocity_extension=\"core\""}),
-                          std::regex(R"(bad\.toml \(--set\): solid\.velocity_extension: is gone)")));
+}
+
+TEST_CASE("Each back-end reads its own keys, in its own tables, and refuses the other's", "[scene]") {
   const std::string with_body = base_scene + "[solid]\nbackend = \"sls\"\n[[solid.bodies]]\n"
                                              "region = { type = \"disk\", center = [0.5, 0.5], radius = 0.2 }\n"
                                              "shear_modulus = 1.0\n";
-  CHECK(error_of(with_body, {"solid.bodies.0.tracked_outside=0"}).empty());
-  CHECK(parse_scene(with_body, "good.toml", {}).solid_bodies.at(0).extend_from == "interface");
-  CHECK(parse_scene(with_body, "good.toml", {}).solid_bodies.at(0).volume_correction);
-  CHECK(!parse_scene(with_body, "good.toml", {"solid.bodies.0.volume_correction=false"}).solid_bodies.at(0).volume_correction);
-  CHECK(!error_of(with_body, {"solid.bodies.0.volume_correction=1.5"}).empty());
-  CHECK(parse_scene(with_body, "good.toml", {"solid.bodies.0.extend_from=\"core\""}).solid_bodies.at(0).extend_from == "core");
-  CHECK(std::regex_search(error_of(with_body, {"solid.bodies.0.extend_from=\"middle\""}),
-                          std::regex(R"(solid\.bodies\.0\.extend_from: .*valid: interface, core)")));
-  CHECK(std::regex_search(error_of(with_body, {"solid.bodies.0.tracked_outside=-0.5"}),
-                          std::regex(R"(solid\.bodies\.0\.tracked_outside: must be in \[0, band_cells / 2\])")));
-  CHECK(error_of(with_body, {"solid.bodies.0.divergence_free_outside=0"}).empty());
-  CHECK(std::regex_search(error_of(with_body, {"solid.bodies.0.divergence_free_outside=0.5"}),
-                          std::regex(R"(solid\.bodies\.0\.divergence_free_outside: must be 0 \(off\) or in \[1, band_cells\])")));
+  auto sls_body = [&](const std::vector<std::string>& sets) {
+    return settings_as<SlsBodySettings>(parse_scene(with_body, "good.toml", sets).solid_bodies.at(0).settings);
+  };
+  auto zfm_solid = [&](const std::vector<std::string>& sets) {
+    std::vector<std::string> all{"solid.backend=zfm"};
+    all.insert(all.end(), sets.begin(), sets.end());
+    return settings_as<ZfmSettings>(parse_scene(with_body, "good.toml", all).solid_settings);
+  };
+  // [solid.zfm]: the mesh and its upkeep.
+  CHECK(std::regex_search(error_of(with_body, {"solid.zfm.fold_stretch=0.5"}),
+                          std::regex(R"(solid\.zfm\.fold_stretch: must be 0 \(off\) or in \(1, 100\))")));
+  CHECK(zfm_solid({}).transfer == "spread");
+  CHECK(zfm_solid({"solid.zfm.transfer=\"stress\""}).transfer == "stress");
+  CHECK(std::regex_search(error_of(with_body, {"solid.zfm.transfer=nodes"}), std::regex(R"(solid\.zfm\.transfer: .*valid: stress, spread)")));
+  CHECK(std::regex_search(error_of(with_body, {"solid.zfm.velocity_extension=\"core\""}),
+                          std::regex(R"(bad\.toml \(--set\): solid\.zfm\.velocity_extension: is gone)")));
+  // A body's sls = {...}.
+  CHECK(error_of(with_body, {"solid.bodies.0.sls.tracked_outside=0"}).empty());
+  CHECK(sls_body({}).extend_from == "interface");
+  CHECK(sls_body({}).volume_correction);
+  CHECK(!sls_body({"solid.bodies.0.sls.volume_correction=false"}).volume_correction);
+  CHECK(!error_of(with_body, {"solid.bodies.0.sls.volume_correction=1.5"}).empty());
+  CHECK(sls_body({"solid.bodies.0.sls.extend_from=\"core\""}).extend_from == "core");
+  CHECK(std::regex_search(error_of(with_body, {"solid.bodies.0.sls.extend_from=\"middle\""}),
+                          std::regex(R"(solid\.bodies\.0\.sls\.extend_from: .*valid: interface, core)")));
+  CHECK(std::regex_search(error_of(with_body, {"solid.bodies.0.sls.tracked_outside=-0.5"}),
+                          std::regex(R"(solid\.bodies\.0\.sls\.tracked_outside: must be in \[0, band_cells / 2\])")));
+  CHECK(error_of(with_body, {"solid.bodies.0.sls.divergence_free_outside=0"}).empty());
+  CHECK(std::regex_search(error_of(with_body, {"solid.bodies.0.sls.divergence_free_outside=0.5"}),
+                          std::regex(R"(solid\.bodies\.0\.sls\.divergence_free_outside: must be 0 \(off\) or in \[1, band_cells\])")));
   // The fit's default per back-end: SLS 5 cells; ZFM 2 with the spread transfer (its
   // default), none with the paper's stress transfer; ZFM accepts at most 2 (it extends
   // its velocity 3 cells).
-  auto fit = [&](const std::vector<std::string>& sets) {
-    return parse_scene(with_body, "good.toml", sets).solid_bodies.at(0).divergence_free_outside;
+  auto zfm_fit = [&](const std::vector<std::string>& sets) {
+    std::vector<std::string> all{"solid.backend=zfm"};
+    all.insert(all.end(), sets.begin(), sets.end());
+    return settings_as<ZfmBodySettings>(parse_scene(with_body, "good.toml", all).solid_bodies.at(0).settings)
+        .divergence_free_outside;
   };
-  CHECK(fit({}) == 5.0);
-  CHECK(fit({"solid.backend=zfm"}) == 2.0);
-  CHECK(parse_scene(with_body, "good.toml", {"solid.backend=zfm"}).zfm.transfer == "spread");
-  CHECK(fit({"solid.backend=zfm", "solid.transfer=\"stress\""}) == 0.0);
-  CHECK(fit({"solid.backend=zfm", "solid.bodies.0.divergence_free_outside=1"}) == 1.0);
-  CHECK(std::regex_search(error_of(with_body, {"solid.backend=zfm", "solid.bodies.0.divergence_free_outside=3"}),
-                          std::regex(R"(solid\.bodies\.0\.divergence_free_outside: must be 0 \(off\) or in \[1, 2\] with zfm)")));
+  CHECK(sls_body({}).divergence_free_outside == 5.0);
+  CHECK(zfm_fit({}) == 2.0);
+  CHECK(zfm_fit({"solid.zfm.transfer=\"stress\""}) == 0.0);
+  CHECK(zfm_fit({"solid.bodies.0.zfm.divergence_free_outside=1"}) == 1.0);
+  CHECK(std::regex_search(error_of(with_body, {"solid.backend=zfm", "solid.bodies.0.zfm.divergence_free_outside=3"}),
+                          std::regex(R"(solid\.bodies\.0\.zfm\.divergence_free_outside: must be 0 \(off\) or in \[1, 2\])")));
+  // The scene keeps the running back-end's settings only; the other's tables are still
+  // read and checked, so a paired run finds a typo in either.
+  CHECK(parse_scene(with_body, "good.toml", {}).solid_settings != nullptr);
+  CHECK(std::regex_search(error_of(with_body, {"solid.zfm.mesh_sise=1"}), std::regex(R"(solid\.zfm\.mesh_sise: unknown key)")));
+  CHECK(std::regex_search(error_of(with_body, {"solid.bodies.0.zfm.band_cells=4"}),
+                          std::regex(R"(solid\.bodies\.0\.zfm\.band_cells: a key of the sls back-end, not of zfm: write it as solid\.bodies\.0\.sls\.band_cells)")));
+  // A back-end's key outside its table is refused with the table it belongs in.
+  CHECK(std::regex_search(error_of(with_body, {"solid.mesh_size=1"}),
+                          std::regex(R"(bad\.toml \(--set\): solid\.mesh_size: a key of the zfm back-end: write it as solid\.zfm\.mesh_size)")));
+  CHECK(std::regex_search(error_of(with_body, {"solid.sls.remesh=false"}),
+                          std::regex(R"(solid\.sls\.remesh: a key of the zfm back-end, not of sls: write it as solid\.zfm\.remesh)")));
+  CHECK(std::regex_search(error_of(with_body, {"solid.bodies.0.extend_from=\"core\""}),
+                          std::regex(R"(solid\.bodies\.0\.extend_from: a key of the sls back-end: write it as solid\.bodies\.0\.sls\.extend_from)")));
+  CHECK(std::regex_search(error_of(with_body, {"solid.bodies.0.divergence_free_outside=1"}),
+                          std::regex(R"(a key of the sls and zfm back-ends: write it as solid\.bodies\.0\.sls\.divergence_free_outside or solid\.bodies\.0\.zfm\.divergence_free_outside)")));
+  const std::string in_file = replace(with_body, "shear_modulus = 1.0\n", "shear_modulus = 1.0\nband_cells = 8\n");
+  CHECK(std::regex_search(error_of(in_file), std::regex(R"(bad\.toml:22: solid\.bodies\.0\.band_cells: a key of the sls back-end)")));
 }
 
 TEST_CASE("Stokes without a step size is refused with the reason", "[scene]") {

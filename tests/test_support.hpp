@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "simulation.hpp"
+#include "solid_factory.hpp"
 
 namespace fsiv::test {
 

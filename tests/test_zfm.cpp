@@ -254,7 +254,7 @@ TEST_CASE("ZFM Couette sandwich: within 2 % of V at 64 cells", "[zfm]") {
 TEST_CASE("ZFM with the paper's stress transfer: the Couette sandwich within 2 % of V at 64 cells", "[zfm]") {
   // The default is the spread transfer with the divergence-free fit; the paper's path
   // keeps the same bound.
-  auto e = test::couette_errors(64, "zfm", 0.5, {"solid.transfer=\"stress\""});
+  auto e = test::couette_errors(64, "zfm", 0.5, {"solid.zfm.transfer=\"stress\""});
   std::printf("Couette sandwich (ZFM, stress), 64 cells: |u - u_exact|max / V = %.4f at t = 4, %.4f at t = 4.8\n", e[0],
               e[1]);
   CHECK(e[0] <= 0.02);
@@ -270,7 +270,7 @@ TEST_CASE("ZFM elastic-wall cavity, 33^2 to t = 40: the divergence-free fit of t
   // 1.0e-5 against 4.6e-5 (zfm/README.md).
   auto final_creep = [](const std::string& fit) {
     Scene sc = test::scene("cavity_elastic_wall", {"grid.nx=33", "grid.ny=33", "time.end=40", "solid.backend=zfm",
-                                                   "solid.bodies.0.divergence_free_outside=" + fit});
+                                                   "solid.bodies.0.zfm.divergence_free_outside=" + fit});
     Simulation sim(sc, make_solid(sc));
     StepRecord r;
     while (sim.time() < sc.t_end - 1e-9) r = sim.step(sim.next_dt());

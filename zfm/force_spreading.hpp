@@ -1,6 +1,6 @@
 #pragma once
 /// \file force_spreading.hpp
-/// ZFM's coupling force as the adjoint of its node velocity (solid.transfer = "spread").
+/// ZFM's coupling force as the adjoint of its node velocity (solid.zfm.transfer = "spread").
 ///
 /// The mesh's nodes move with the fluid velocity read by bilinear interpolation of the
 /// cell-centred velocity, itself the mean of the two MAC faces of each cell:

@@ -30,15 +30,15 @@ double segment_distance(const Point2& p, const Point2& a, const Point2& b) {
 
 ZfmSolid::ZfmSolid(const Scene& scene)
     : grid_(scene.grid), bc_(scene.grid, scene.boundary), tools_(grid_, bc_), eps_(scene.interface_half_width),
-      h_(scene.zfm.mesh_size * scene.grid.min_spacing()), settings_(scene.zfm),
+      settings_(settings_as<ZfmSettings>(scene.solid_settings)), h_(settings_.mesh_size * scene.grid.min_spacing()),
       split_coupling_(scene.solid_coupling == "split") {
   if (split_coupling_ && grid_.axisymmetric())
     throw SceneError(scene.file, 0, "solid.coupling", "the split form is planar only; use \"conservative\"");
   if (split_coupling_ && settings_.transfer == "spread")
     throw SceneError(scene.file, 0, "solid.coupling",
-                     "the split form takes the stress; solid.transfer = \"spread\" carries nodal forces instead");
+                     "the split form takes the stress; solid.zfm.transfer = \"spread\" carries nodal forces instead");
   for (const SolidBodySpec& spec : scene.solid_bodies) {
-    Body b{spec, {}, {}, {}, VolumeCorrector(0.02 * h_, VolumeMeasure::nodal), {}, 0, 0, CellField(grid_), CellStress(grid_), {}, {}, {}, 0, 0, 0, 0, {}, {}};
+    Body b{spec, settings_as<ZfmBodySettings>(spec.settings), {}, {}, {}, VolumeCorrector(0.02 * h_, VolumeMeasure::nodal), {}, 0, 0, CellField(grid_), CellStress(grid_), {}, {}, {}, 0, 0, 0, 0, {}, {}};
     try {
       b.mesh = mesh_region(*spec.region, grid_, h_, settings_.min_angle);
     } catch (const std::runtime_error& e) {
@@ -282,8 +282,8 @@ void ZfmSolid::advance(const FluidState& state, double dt) {
       const double band = 3 * std::max(grid_.dx, grid_.dy);
       parallel_invoke([&] { tools_.extend(b.phi_s, ue, band, 16, true); },
                       [&] { tools_.extend(b.phi_s, ve, band, 16, true); });
-      if (b.spec.divergence_free_outside > 0)
-        b.fit.apply(grid_, bc_, state.velocity, b.phi_s, b.spec.divergence_free_outside, ue, ve);
+      if (b.own.divergence_free_outside > 0)
+        b.fit.apply(grid_, bc_, state.velocity, b.phi_s, b.own.divergence_free_outside, ue, ve);
       std::vector<Point2> velocity(m.nodes());
       auto constrained = [&](size_t n, Point2 u) {
         auto fixed = held(m.side[n]);
@@ -333,13 +333,13 @@ void ZfmSolid::maintain_quality(Body& b, double t) {
   if (!settings_.remesh)
     throw std::runtime_error("ZFM: element " + std::to_string(worst) + " of body '" + b.spec.name + "' has quality " +
                              std::to_string(q) + (q <= 0 ? " (inverted)" : "") + " at t = " + std::to_string(t) +
-                             ", below solid.remesh_quality = " + std::to_string(settings_.remesh_quality) +
-                             ", and solid.remesh = false");
+                             ", below solid.zfm.remesh_quality = " + std::to_string(settings_.remesh_quality) +
+                             ", and solid.zfm.remesh = false");
   const double volume_before = body_volume(b);
   remesh(b);
   // The boundary is cleaned before CGAL meshes it (clean_loop, cut_creases): a fold's arc
   // is cut out. Cutting more than a sliver is a tear, not a clean-up (the droplet's sphere
-  // lost 31 % of its volume so at one re-mesh with solid.remesh_quality = 0.4): stop.
+  // lost 31 % of its volume so at one re-mesh with solid.zfm.remesh_quality = 0.4): stop.
   if (double lost = 1.0 - body_volume(b) / volume_before; !(std::fabs(lost) <= max_remesh_volume_change))
     throw std::runtime_error("ZFM: re-meshing body '" + b.spec.name + "' at t = " + std::to_string(t) + " changed its volume by " +
                              std::to_string(-100.0 * lost) + " % (the cleaned boundary cut off a fold larger than " +
@@ -352,7 +352,7 @@ void ZfmSolid::maintain_quality(Body& b, double t) {
   // positions instead, with the current ones as its target: a re-mesh moves no node, and
   // the kick is 2.5-fold (what is left comes from the re-meshed stress).
   // Where the old mesh had folded, the transferred reference is smoothed first
-  // (solid.fold_stretch, smooth_folded_reference); the correction can stretch a smoothed
+  // (solid.zfm.fold_stretch, smooth_folded_reference); the correction can stretch a smoothed
   // patch again, so the two alternate, at most three rounds.
   for (int round = 0; round < 3; ++round) {
     int moves = settings_.fold_stretch > 0 ? smooth_folded_reference(b.mesh, held_coordinates(b.mesh), grid_.axisymmetric(),
@@ -517,7 +517,7 @@ SolidDiagnostics ZfmSolid::diagnostics(bool with_interface) const {
   return d;
 }
 
-std::vector<std::string> ZfmSolid::extra_diagnostic_names() const {
+std::vector<std::string> ZfmSolid::extra_series() {
   return {"min_quality", "volume_correction", "volume_error", "remeshes", "reference_smoothed"};
 }
 

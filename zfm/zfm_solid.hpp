@@ -4,7 +4,7 @@
 /// Phys. 227; the SLS paper, ZFM as its baseline) behind the SolidModel seam.
 ///
 /// Per body, a CGAL triangle mesh of the resting shape (mesh_generation.hpp; element
-/// size solid.mesh_size fluid spacings, minimum angle solid.mesh_min_angle) carrying the
+/// size solid.zfm.mesh_size fluid spacings, minimum angle solid.zfm.mesh_min_angle) carrying the
 /// current node positions x and the reference ones X. A step:
 ///   interpolation      node velocity by bilinear interpolation of the cell-centred
 ///                      velocity (face averages) of the solid side, extended linearly
@@ -27,17 +27,17 @@
 ///                      per element, linear triangles lock; volume_correction.hpp) by
 ///                      Gauss-Newton, at most 2 iterations a step, each node moving at
 ///                      most 0.02 h per iteration;
-///   quality            min element quality; below solid.remesh_quality (or an inverted
+///   quality            min element quality; below solid.zfm.remesh_quality (or an inverted
 ///                      element) the current shape is re-meshed (its boundary's creases,
 ///                      corners turned over 45 degrees sharper than at rest, cut off:
 ///                      cut_creases) and X transferred by linear interpolation, smoothed
-///                      where the old mesh had folded (solid.fold_stretch,
+///                      where the old mesh had folded (solid.zfm.fold_stretch,
 ///                      smooth_folded_reference), then corrected so that each node
 ///                      patch's reference volume equals its current one (the volume
 ///                      correction with x and X swapped: the re-mesh moves no node); a
 ///                      re-mesh that changes the volume by over 1 %, or leaves an element
 ///                      inverted or stretched 100-fold against its reference, stops the
-///                      run; with solid.remesh = false, the run stops naming the element,
+///                      run; with solid.zfm.remesh = false, the run stops naming the element,
 ///                      the time and the quality;
 ///   FE stress          per element A = dx/dX, sigma = mu_s (A A^T - I), hoop
 ///                      mu_s ((r/R)^2 - 1) when axisymmetric (eq. 5, 6);
@@ -52,7 +52,7 @@
 ///                      fluctuating at 1e-4 inside instead of settling; then the coupling acceleration (1/rho) div(chi
 ///                      sigma) of common/solid_coupling.hpp, the same kernel as SLS,
 ///                      with chi = 1 - H(phi_s) from the mesh's signed distance: the
-///                      paper's transfer, solid.transfer = "stress". By default
+///                      paper's transfer, solid.zfm.transfer = "stress". By default
 ///                      ("spread") the elements' nodal forces are spread instead, with
 ///                      the interpolation's weights, its adjoint (force_spreading.hpp).
 /// The defaults, and why (the elastic-wall cavity, max |u| in the wall at t = 69.6; the
@@ -96,7 +96,7 @@
 /// A constant extension (as SLS extended its velocity before) was tried: it lags the boundary
 /// nodes of a rotating disk by O(dx) (max |sigma| / mu_s = 11.6 at 64^2).
 ///
-/// Stiff walls, and why elements are half the fluid spacing by default (solid.mesh_size
+/// Stiff walls, and why elements are half the fluid spacing by default (solid.zfm.mesh_size
 /// 0.5): with elements about the fluid spacing (mesh_size 0.75 to 1.5) the wall with
 /// mu_s = 200 grows node-scale noise exponentially (x2 every 0.27 time units from t = 1
 /// at 51^2) at a rate that does not depend on dt (cfl 1, 0.45, 0.2 give the same
@@ -108,7 +108,7 @@
 /// price is about 4 times the step of mesh_size 1 on the cavity. mesh_size 2 blew up at
 /// t = 0.56 (a re-mesh found crushed elements). Area-averaged nodal stress instead of
 /// ZZ slowed the growth without stopping it; the element stress sampled directly (P0)
-/// was worse. The adjoint transfer (solid.transfer = "spread", force_spreading.hpp) keeps
+/// was worse. The adjoint transfer (solid.zfm.transfer = "spread", force_spreading.hpp) keeps
 /// x1000 at mesh_size 1 running to t = 10, though with max |u| inside 2.8e-4 there
 /// (2.0e-8 at mesh_size 0.5).
 #include <array>
@@ -120,6 +120,7 @@
 #include "level_set.hpp"
 #include "patch_recovery.hpp"
 #include "scene.hpp"
+#include "zfm_settings.hpp"
 #include "solid_coupling.hpp"
 #include "solid_model.hpp"
 #include "triangle_mesh.hpp"
@@ -142,7 +143,10 @@ class ZfmSolid final : public SolidModel {
   void add_coupling_force(const FluidState& state, VelocityField& accel) const override;
   void advance(const FluidState& state, double dt) override;
   SolidDiagnostics diagnostics(bool with_interface) const override;
-  std::vector<std::string> extra_diagnostic_names() const override;
+  std::vector<std::string> extra_diagnostic_names() const override { return extra_series(); }
+  /// The names of its extra figures (series "solid_<name>"): mesh quality, the volume
+  /// correction and its residual, re-meshes, smoothed references.
+  static std::vector<std::string> extra_series();
   void write(Hdf5Group& snapshot) const override;
   /// Per body its mesh (x, X, triangles, sides), the last step's node velocity and dt
   /// (AB2), its counters and the volume correction's kept matrix and first guess.
@@ -159,6 +163,7 @@ class ZfmSolid final : public SolidModel {
  private:
   struct Body {
     SolidBodySpec spec;
+    ZfmBodySettings own;  ///< the body's zfm = {...} keys
     TriangleMesh mesh;
     std::vector<std::array<int, 2>> edges;  ///< boundary_edges(mesh), kept until a re-mesh
     std::vector<std::vector<int>> around;   ///< node_elements(mesh)
@@ -206,8 +211,9 @@ class ZfmSolid final : public SolidModel {
   Grid grid_;
   BoundaryConditions bc_;
   LevelSetTools tools_;
-  double eps_, h_;
-  Scene::ZfmSettings settings_;
+  double eps_;
+  ZfmSettings settings_;  ///< the [solid.zfm] keys
+  double h_;
   bool split_coupling_;
   double max_velocity_inside_ = 0.0;
   std::vector<Body> bodies_;
