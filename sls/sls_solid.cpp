@@ -401,14 +401,10 @@ void SlsSolid::advance(const FluidState& state, double dt) {
     for_each_cell(grid_, [&](int i, int j) {
       if (b.phi_s(i, j) < grid_.min_spacing()) umax = std::max(umax, std::hypot(ue(i, j), ve(i, j)));
     });
-    // The quarter cell is slack for the re-initialization's error. Where the map is
-    // stretched phi0_s(X) is not a distance: outside the soft disk's tips it fell below
-    // the last distance by up to 1.5 dx a step by t = 2. With a whole cell of slack (the
-    // release before) the tips grew into the band a step at a time and tore the map (the
-    // 64 x 32 disk stopped at t = 3.3, 128 x 64 at 3.8). The value is measured, not
-    // derived: 0, 0.1, 0.25 and 0.5 dx all take the 64 x 32 disk to t = 4, but 0.1 and 0.5
-    // lost the coarse droplet at its pinch-off (60.7 and 64.2 us), and 0.25 takes it
-    // through at time.cfl 1, 0.95, 0.9 and 0.8 (data/README.md).
+    // A cell outside may come nearer by the solid's motion plus a quarter cell a step: the
+    // slack for the re-initialization's error where a stretched map makes phi0_s(X) no
+    // distance. A whole cell let soft tips grow into the band and tear the map; the
+    // quarter is measured, not derived (sls/README.md, "Large deformation").
     update_signed_distance(b, true, umax * dt + 0.25 * grid_.min_spacing());
     if (b.own.volume_correction) restore_volume(b);
   }
