@@ -10,11 +10,11 @@
 /// faces, whose node divergence vanishes with the fluid's); outside it is the linear
 /// extension along the normal, and where the two meet, under the sheared, converging
 /// flow along the elastic wall of the cavity, the node divergence was +0.024 / -0.020 at
-/// 51^2 and the wall's volume grew at first order in dx (sls_solid.hpp, sls/README.md).
+/// 51^2 and the wall's volume grew at first order in dx (sls/README.md).
 /// Why (ZFM): the nodes near the surface read the same extension; its divergence
 /// compressed the elements there each step, the volume correction moved the nodes back,
 /// and the fluid kept flowing through the wall's surface (the cavity wall's creep;
-/// zfm_solid.hpp has the figures).
+/// zfm/README.md has the figures).
 ///
 /// What: a stream function psi at the grid nodes, the flux form of the MAC velocity
 ///   psi(i, j+1) - psi(i, j) =  r_i u(i, j) dy          (x-face (i, j))

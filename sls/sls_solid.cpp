@@ -336,7 +336,7 @@ void SlsSolid::advance(const FluidState& state, double dt) {
     max_velocity_inside_ = max_speed_inside(grid_, uc, vc, b.phi_s, max_velocity_inside_);
     const double band = b.own.band_cells * grid_.min_spacing();
     const int sweeps = 2 * b.own.band_cells;  // a cap: the extension stops when converged
-    // The extensions start from the solid's core, phi_s < -depth (sls_solid.hpp says why);
+    // The extensions start from the solid's core, phi_s < -depth (sls/README.md says why);
     // with extend_from = "interface", the velocity from phi_s < 0 and the map from
     // phi_s < tracked_outside.
     const double h = grid_.min_spacing();

@@ -40,9 +40,9 @@ TEST_CASE("Steady shear: the Couette layer comes to rest, displaced by the exact
   const double exact = 0.2;
   // bound on max |u| inside at t = 8 (V = 1), three to four decades below the 1/t creep:
   // SLS 2.2e-9 measured (1.6e-12 when its map was extended from phi_s < 0; the first
-  // cells outside now keep their advected map and relax more slowly, sls_solid.hpp);
+  // cells outside now keep their advected map and relax more slowly, sls/README.md);
   // ZFM keeps a slower tail near the interface (1.1e-6 measured), where sigma_xy is
-  // still the average of the cells (zfm_solid.hpp says why).
+  // still the average of the cells (zfm/README.md says why).
   for (auto [backend, bound] : {std::pair<const char*, double>{"sls", 1e-8}, {"zfm", 3e-6}}) {
     SteadyShear s = steady_shear(backend, 8.0);
     std::printf("steady shear (%s), 64 cells, t = 8: max |u| inside %.3e, interface displacement %.5f (exact %.1f)\n",

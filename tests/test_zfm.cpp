@@ -263,7 +263,7 @@ TEST_CASE("ZFM with the paper's stress transfer: the Couette sandwich within 2 %
 
 TEST_CASE("ZFM elastic-wall cavity, 33^2 to t = 40: the divergence-free fit of the node velocity slows the wall's creep",
           "[zfm]") {
-  // zfm_solid.hpp: fitted (the default, 2 cells) the nodes' velocity is divergence-free
+  // zfm/README.md: fitted (the default, 2 cells) the nodes' velocity is divergence-free
   // where they read the extension, and the volume correction no longer cancels a flow
   // through the surface each step. Measured: max |u| in the wall at t = 40 3.86e-5 with
   // the fit, 6.69e-5 without (4.9e-4 with the stress transfer); at 101^2 and t = 69.6,

@@ -22,7 +22,7 @@ SolidSettingsPtr read_zfm_settings(SceneTable& t, const Scene&) {
     t.fail("fold_stretch", "must be 0 (off) or in (1, 100): 100 stops the run (a torn solid)");
   if (t.has("velocity_extension"))
     t.fail("velocity_extension", "is gone: ZFM's boundary nodes read the velocity extended from phi_s < 0, as "
-                                 "\"interface\" did; \"core\" let the stiff wall's vibration grow (zfm_solid.hpp)");
+                                 "\"interface\" did; \"core\" let the stiff wall's vibration grow (zfm/README.md)");
   s->transfer = t.choice("transfer", {"stress", "spread"}, "spread");
   return s;
 }
@@ -30,7 +30,7 @@ SolidSettingsPtr read_zfm_settings(SceneTable& t, const Scene&) {
 SolidSettingsPtr read_zfm_body_settings(SceneTable& b, const Scene&, const SolidSettings& solid) {
   // Fitted 3 or 5 cells out, beyond the 3-cell extension, the nodes read the fluid's
   // shear and the cavity wall crept; with the paper's stress transfer ZFM does not fit
-  // by default (zfm_solid.hpp).
+  // by default (zfm/README.md).
   const auto& zfm = dynamic_cast<const ZfmSettings&>(solid);
   auto s = std::make_shared<ZfmBodySettings>();
   s->divergence_free_outside = b.number("divergence_free_outside", zfm.transfer == "spread" ? 2.0 : 0.0);
