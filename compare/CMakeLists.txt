@@ -11,7 +11,7 @@ target_link_libraries(fsiv_metrics PUBLIC fsiv_common fsiv_solids PRIVATE fmt::f
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)  # report.py: matplotlib, h5py
 add_library(fsiv_cli cli.cpp cli_compare.cpp cli_converge.cpp cli_gate.cpp cli_run.cpp cli_sample.cpp process_pool.cpp
-  study_runs.cpp)
+  cli_launcher.cpp slurm_launcher.cpp study_runs.cpp)
 include(GNUInstallDirs)
 target_compile_definitions(fsiv_cli PRIVATE FSIV_PYTHON="${Python3_EXECUTABLE}"
                                             FSIV_REPORT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/report.py"

@@ -4,6 +4,7 @@
 #include <map>
 
 #include "cli_commands.hpp"
+#include "cli_launcher.hpp"
 #include "run_writer.hpp"
 #include "stop_request.hpp"
 
@@ -26,6 +27,7 @@ int cli_main(int argc, const char* const* argv) {
   add(add_converge_command);
   add(add_gate_command);
   add(add_report_command);
+  add(add_collect_command);
   app.footer(
       "Exit codes: 0 success, 1 a check failed, 2 bad input, 3 the simulation blew up, 130 or 143 stopped by\n"
       "SIGINT or SIGTERM (after the step in progress; a second signal stops at once).");
@@ -44,6 +46,10 @@ int cli_main(int argc, const char* const* argv) {
   try {
     for (auto& [sub, run] : runners)
       if (sub->parsed()) return run();
+  } catch (const RunsSubmitted& s) {
+    save_submitted_command(s.dir, argc, argv);
+    std::cout << s.message() << "\n";
+    return exit_ok;
   } catch (const StopRequested& stop) {
     std::cerr << "interrupted by signal " << stop.signal
               << ": each run in progress stopped after its current step and kept its state in its file\n";

@@ -11,6 +11,7 @@
 
 #include "cli.hpp"
 #include "cli_commands.hpp"
+#include "cli_launcher.hpp"
 #include "line_sample.hpp"
 #include "process_pool.hpp"
 #include "run_comparison.hpp"
@@ -153,6 +154,7 @@ struct PairArgs {
   std::vector<double> overlays;
   int jobs = default_jobs();
   bool json = false, quiet = false, no_report = false, fresh = false;
+  LauncherArgs launcher;
 };
 
 int pair(const PairArgs& a) {
@@ -161,6 +163,7 @@ int pair(const PairArgs& a) {
   try {
     load_scene(a.scene, a.sets);  // bad input stops here, before any run starts
     if (!a.line.empty()) parse_grid_line(a.line);
+    run_policy(a.jobs, a.fresh, a.launcher);
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return exit_bad_input;
@@ -180,7 +183,7 @@ int pair(const PairArgs& a) {
                              pair.at(1).name(), a.jobs, dir);
   std::vector<RunOutcome> res;
   try {
-    res = run_requests(requests, {a.jobs, !a.fresh});
+    res = run_requests(requests, run_policy(a.jobs, a.fresh, a.launcher));
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return exit_bad_input;
@@ -242,6 +245,7 @@ CommandRunner add_pair_command(CLI::App& app) {
   c->add_option("--overlay", a->overlays, "Draw the interfaces at the snapshot nearest this time (repeatable)");
   c->add_flag("--no-report", a->no_report, "Skip report.html");
   c->add_flag("--fresh", a->fresh, "Run both again even where OUT holds a complete run of the same scene");
+  add_launcher_options(c, a->launcher);
   c->add_flag("--json", a->json, "Print the comparison as JSON");
   c->add_flag("--quiet", a->quiet, "Print nothing but errors");
   c->footer("Writes OUT/sls.h5, OUT/zfm.h5 (+ .xmf), their logs, OUT/compare.json and OUT/report.html.\n"

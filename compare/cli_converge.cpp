@@ -11,6 +11,7 @@
 
 #include "cli.hpp"
 #include "cli_commands.hpp"
+#include "cli_launcher.hpp"
 #include "line_sample.hpp"
 #include "solid_factory.hpp"
 #include "study_runs.hpp"
@@ -25,6 +26,7 @@ struct ConvergeArgs {
   double time = 0;
   int jobs = default_jobs();
   bool json = false, no_report = false, fresh = false;
+  LauncherArgs launcher;
 };
 
 std::vector<std::string> split(const std::string& text) {
@@ -88,7 +90,8 @@ int converge(const ConvergeArgs& a) {
   std::filesystem::create_directories(dir);
   std::vector<LadderStudy> studies;
   try {
-    studies = run_ladders(a.scene, a.sets, split(a.backends), cells, a.line, a.norm, a.time, dir, {a.jobs, !a.fresh});
+    studies = run_ladders(a.scene, a.sets, split(a.backends), cells, a.line, a.norm, a.time, dir,
+                          run_policy(a.jobs, a.fresh, a.launcher));
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return exit_bad_input;
@@ -149,6 +152,7 @@ CommandRunner add_converge_command(CLI::App& app) {
   c->add_option("--jobs", a->jobs, "Runs at once (default: 2 on two or more cores, else 1)")->check(CLI::Range(1, 64));
   c->add_flag("--no-report", a->no_report, "Skip report.html");
   c->add_flag("--fresh", a->fresh, "Run every level again even where OUT holds a complete run of the same scene");
+  add_launcher_options(c, a->launcher);
   c->add_flag("--json", a->json, "Print converge.json");
   c->footer("Each level keeps the scene's aspect ratio (nx = N nx0 / ny0). Errors are of u along the line in the\n"
             "last snapshot, against the finest level interpolated along the line; orders pairwise and by least\n"

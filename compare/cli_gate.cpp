@@ -13,6 +13,7 @@
 
 #include "cli.hpp"
 #include "cli_commands.hpp"
+#include "cli_launcher.hpp"
 #include "gate_file.hpp"
 #include "run_comparison.hpp"
 #include "study_runs.hpp"
@@ -25,6 +26,7 @@ struct GateArgs {
   std::string file, junit, out;
   int jobs = default_jobs();
   bool json = false, fresh = false;
+  LauncherArgs launcher;
 };
 
 struct GateResult {
@@ -186,17 +188,29 @@ int gate(const GateArgs& a) {
     return exit_bad_input;
   }
   std::string dir = a.out.empty() ? "gate-" + std::filesystem::path(a.file).stem().string() : a.out;
+  RunPolicy policy;
+  try {
+    const GateLauncher file = read_gate_launcher(a.file);
+    policy = run_policy(a.jobs, a.fresh,
+                        with_defaults(a.launcher, {file.launcher, file.partition, file.time, file.mem, file.cpus_per_task}));
+  } catch (const SceneError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return exit_bad_input;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return exit_bad_input;
+  }
   std::vector<GateResult> results;
   int failures = 0;
   std::map<std::string, size_t> by_name;
   RunCache runs;
-  make_all_runs(gates, dir, {a.jobs, !a.fresh}, runs);
+  make_all_runs(gates, dir, policy, runs);
   if (!a.json) std::cout << fmt::format("{:<48} {:>12} {:>14} {:>6} {:>8}\n", "gate", "value", "bound", "", "run_s");
   for (const Gate& g : gates) {
     by_name[g.name] = results.size();
     GateResult r;
     try {
-      r = evaluate(g, dir + "/" + slug(g.name), {a.jobs, !a.fresh}, runs);
+      r = evaluate(g, dir + "/" + slug(g.name), policy, runs);
     } catch (const std::exception& e) {
       r.message = e.what();
     }
@@ -274,6 +288,7 @@ CommandRunner add_gate_command(CLI::App& app) {
   c->add_option("--jobs", a->jobs, "Runs at once, the cores divided among them (default: 2 on two or more cores, else 1)")->check(CLI::Range(1, 64));
   c->add_flag("--json", a->json, "Print the results as JSON");
   c->add_flag("--fresh", a->fresh, "Run every gate's runs again even where OUT holds complete ones of the same scene");
+  add_launcher_options(c, a->launcher);
   c->footer("Gate file format, metrics and bounds: compare/gate_file.hpp and the README.\n"
             "A run whose file in OUT is complete, of the same resolved scene and newer than fsiv, is reused.\n"
             "Exit codes: 0 all gates pass, 1 a gate fails (or could not be evaluated), 2 a malformed gate file.");

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "scene.hpp"
+#include "scene_table.hpp"
 #include "solid_factory.hpp"
 
 namespace fsiv {
@@ -46,6 +47,26 @@ std::string resolve_scene(const std::string& scene, const std::string& gate_file
 
 }  // namespace
 
+GateLauncher read_gate_launcher(const std::string& path) {
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    throw SceneError(path, static_cast<long>(e.source().begin.line), "", std::string(e.description()));
+  }
+  GateLauncher l;
+  SceneTable top(root, "", path);
+  SceneTable t = top.table("launcher", false);
+  if (t.has("launcher")) l.launcher = t.choice("launcher", {"local", "slurm"});
+  l.partition = t.string("partition", "");
+  l.time = t.string("time", "");
+  l.mem = t.string("mem", "");
+  l.cpus_per_task = static_cast<int>(t.integer("cpus_per_task", 0));
+  if (l.cpus_per_task < 0 || l.cpus_per_task > 256) t.fail("cpus_per_task", "must be in [1, 256]");
+  t.finish();
+  return l;
+}
+
 std::vector<Gate> read_gate_file(const std::string& path) {
   toml::table root;
   try {
@@ -54,7 +75,9 @@ std::vector<Gate> read_gate_file(const std::string& path) {
     throw SceneError(path, static_cast<long>(e.source().begin.line), "", std::string(e.description()));
   }
   for (const auto& [k, v] : root)
-    if (k.str() != "gate") throw SceneError(path, static_cast<long>(v.source().begin.line), std::string(k.str()), "unknown key; a gate file holds [[gate]] tables");
+    if (k.str() != "gate" && k.str() != "launcher")
+      throw SceneError(path, static_cast<long>(v.source().begin.line), std::string(k.str()),
+                       "unknown key; a gate file holds [[gate]] tables and an optional [launcher]");
   const toml::array* gates = root["gate"].as_array();
   if (!gates || gates->empty())
     throw SceneError(path, "the file holds no [[gate]] table (each gate is a [[gate]] table: data/gates/ci.toml has examples)");

@@ -51,4 +51,13 @@ const std::vector<std::string>& ladder_metrics();
 /// Reads and checks a gate file; scene paths come back resolved.
 std::vector<Gate> read_gate_file(const std::string& path);
 
+/// The gate file's optional [launcher] table: where its runs are made by default (keys
+/// launcher = "local" | "slurm", partition, time, mem, cpus_per_task; the command line's
+/// options win). Empty strings and 0 where the table says nothing.
+struct GateLauncher {
+  std::string launcher, partition, time, mem;
+  int cpus_per_task = 0;
+};
+GateLauncher read_gate_launcher(const std::string& path);
+
 }  // namespace fsiv

@@ -51,6 +51,19 @@ void move_into_place(const Job& job, const std::string& stem) {
   std::filesystem::rename(job.stderr_path, stem + ".log", ec);
 }
 
+/// The deepest folder that holds every request's run file (the command's output folder).
+std::string common_folder(const std::vector<RunRequest>& requests) {
+  namespace fs = std::filesystem;
+  fs::path common = fs::absolute(requests.front().out).parent_path();
+  for (const RunRequest& r : requests) {
+    const fs::path p = fs::absolute(r.out).parent_path();
+    fs::path shared;
+    for (auto a = common.begin(), b = p.begin(); a != common.end() && b != p.end() && *a == *b; ++a, ++b) shared /= *a;
+    common = shared;
+  }
+  return common.string();
+}
+
 }  // namespace
 
 std::optional<RunOutcome> reusable_run(const RunRequest& r, const std::string& exe) {
@@ -99,7 +112,8 @@ std::vector<RunOutcome> run_requests(const std::vector<RunRequest>& all, const R
   // The cores are shared among the runs at once.
   const int jobs = policy.jobs;
   const int at_once = std::max(1, std::min(jobs, static_cast<int>(requests.size())));
-  const std::string threads = std::to_string(std::max(1, available_cores() / at_once));
+  const std::string threads =
+      std::to_string(policy.slurm ? policy.slurm->cpus_per_task : std::max(1, available_cores() / at_once));
   std::vector<Job> work;
   for (const RunRequest& r : requests) {
     Job j;
@@ -109,14 +123,20 @@ std::vector<RunOutcome> run_requests(const std::vector<RunRequest>& all, const R
     for (const auto& s : r.sets) j.argv.insert(j.argv.end(), {"--set", s});
     // Written under this command's own names, and moved into place once the run is over:
     // a second command refused the same run must not truncate the first one's.
-    const std::string mine = "." + std::to_string(getpid());
+    // A Slurm task writes them in place: it may outlive this command (--no-wait).
+    const std::string mine = policy.slurm ? std::string() : "." + std::to_string(getpid());
     j.stdout_path = stem + ".run.json" + mine;
     j.stderr_path = stem + ".log" + mine;
     work.push_back(j);
   }
   std::vector<JobResult> res;
   try {
-    res = work.empty() ? std::vector<JobResult>{} : run_jobs(work, jobs);
+    if (work.empty()) {
+    } else if (policy.slurm) {
+      res = run_jobs_slurm(work, *policy.slurm, common_folder(requests) + "/slurm");
+    } else {
+      res = run_jobs(work, jobs);
+    }
   } catch (const StopRequested&) {
     // The runs stopped with their state in their files: their logs go beside them too
     // (not those of a run refused because another command writes it).

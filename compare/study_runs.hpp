@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "ladder.hpp"
+#include "slurm_launcher.hpp"
 #include "solid_factory.hpp"
 
 namespace fsiv {
@@ -28,11 +29,14 @@ struct RunOutcome {
 /// Runs at once by default: two where the machine has two cores or more, else one.
 int default_jobs();
 
-/// How a command's runs are made: how many at once, and whether a complete run file left
-/// by an earlier command is reused (reusable_run; --fresh turns it off).
+/// How a command's runs are made: how many at once, whether a complete run file left by
+/// an earlier command is reused (reusable_run; --fresh turns it off), and where: the
+/// local process pool, or with `slurm` set the tasks of a Slurm array job
+/// (slurm_launcher.hpp; then `jobs` plays no part, each task has its cpus_per_task).
 struct RunPolicy {
   int jobs = default_jobs();
   bool reuse = true;
+  std::optional<SlurmOptions> slurm;
 };
 
 /// The fsiv executable children run: $FSIV_EXECUTABLE if set, else this process's own.

@@ -77,6 +77,17 @@ add_test(NAME "install: find_package(fsiv) builds a downstream project that step
 set_tests_properties("install: find_package(fsiv) builds a downstream project that steps a scene as fsiv run does"
                      PROPERTIES LABELS install)
 
+# --launcher slurm against a real Slurm (.ci/slurm-up starts a one-node one): skipped
+# (exit 77) when sinfo finds no idle node.
+add_executable(test_slurm test_slurm.cpp)
+target_link_libraries(test_slurm PRIVATE fsiv_test_support)
+target_compile_definitions(test_slurm PRIVATE FSIV_CLI="$<TARGET_FILE:fsiv>")
+set(slurm_test "slurm: the Couette ladder's orders through sbatch equal the local ones, and a cancelled task fails its run")
+add_test(NAME ${slurm_test}
+         COMMAND sh -c "timeout 5 sinfo -h -o %T 2>/dev/null | grep -qx idle || { echo 'no idle Slurm node (.ci/slurm-up starts one): skipped'; exit 77; }; exec '$<TARGET_FILE:test_slurm>'"
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(${slurm_test} PROPERTIES LABELS slurm SKIP_RETURN_CODE 77)
+
 # compare/fsiv_results.py, the Python reader that report.py uses, against fsiv's own output.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME "fsiv_results.py: series and snapshots as fsiv run and fsiv sample report them"
