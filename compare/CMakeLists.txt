@@ -18,7 +18,7 @@ target_compile_definitions(fsiv_cli PRIVATE FSIV_PYTHON="${Python3_EXECUTABLE}"
                                             FSIV_REPORT_INSTALL_DIR="${CMAKE_INSTALL_DATADIR}/fsiv")
 target_include_directories(fsiv_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fsiv_cli PUBLIC fsiv_common fsiv_metrics fsiv_solids
-  PRIVATE CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+  PRIVATE CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
 
 add_executable(fsiv main.cpp)
 target_link_libraries(fsiv PRIVATE fsiv_cli)

@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
+#include <toml++/toml.h>
 
 #include "cli.hpp"
 #include "hdf5_file.hpp"
@@ -62,6 +63,22 @@ std::string common_folder(const std::vector<RunRequest>& requests) {
     common = shared;
   }
   return common.string();
+}
+
+/// Writes the scene a Slurm task runs, request.scene with its overrides and back-end as
+/// fsiv resolved them, to `path` (reference files by absolute path: the copy sits in the
+/// output folder), so that a task reads nothing but the output folder and fsiv.
+void write_resolved_scene(const RunRequest& r, const std::string& path) {
+  std::vector<std::string> sets = r.sets;
+  if (!r.backend.empty()) sets.push_back("solid.backend=" + r.backend);
+  const Scene sc = load_scene(r.scene, sets);
+  toml::table root = toml::parse(sc.resolved);
+  if (toml::array* refs = root["reference"].as_array())
+    for (size_t k = 0; k < refs->size() && k < sc.references.size(); ++k)
+      if (toml::table* t = (*refs)[k].as_table())
+        t->insert_or_assign("file", std::filesystem::absolute(sc.references[k].file).lexically_normal().string());
+  std::ofstream out(path);
+  out << "# " << r.scene << " with its overrides, as its Slurm task runs it\n" << root << "\n";
 }
 
 }  // namespace
@@ -118,9 +135,14 @@ std::vector<RunOutcome> run_requests(const std::vector<RunRequest>& all, const R
   for (const RunRequest& r : requests) {
     Job j;
     std::string stem = stem_of(r);
-    j.argv = {exe, "run", r.scene, "--out", r.out, "--json", "--threads", threads};
-    if (!r.backend.empty()) j.argv.insert(j.argv.end(), {"--solid", r.backend});
-    for (const auto& s : r.sets) j.argv.insert(j.argv.end(), {"--set", s});
+    if (policy.slurm) {  // the task reads its resolved scene from the output folder
+      write_resolved_scene(r, stem + ".scene.toml");
+      j.argv = {exe, "run", stem + ".scene.toml", "--out", r.out, "--json", "--threads", threads};
+    } else {
+      j.argv = {exe, "run", r.scene, "--out", r.out, "--json", "--threads", threads};
+      if (!r.backend.empty()) j.argv.insert(j.argv.end(), {"--solid", r.backend});
+      for (const auto& s : r.sets) j.argv.insert(j.argv.end(), {"--set", s});
+    }
     // Written under this command's own names, and moved into place once the run is over:
     // a second command refused the same run must not truncate the first one's.
     // A Slurm task writes them in place: it may outlive this command (--no-wait).
