@@ -79,8 +79,11 @@ std::vector<JobResult> run_jobs_slurm(const std::vector<Job>& jobs, const SlurmO
   std::set<std::string> earlier_jobs;
   {
     std::ifstream in(record);
-    for (std::string id, path; in >> id >> path;) {
-      earlier[path] = id;
+    for (std::string line; std::getline(in, line);) {  // a path may hold spaces, not tabs
+      const auto tab = line.find('\t');
+      if (tab == std::string::npos) continue;
+      const std::string id = line.substr(0, tab);
+      earlier[line.substr(tab + 1)] = id;
       earlier_jobs.insert(id.substr(0, id.find('_')));
     }
   }
