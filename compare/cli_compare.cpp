@@ -160,10 +160,11 @@ struct PairArgs {
 int pair(const PairArgs& a) {
   std::string stem = std::filesystem::path(a.scene).stem().string();
   std::string dir = a.out.empty() ? "pair-" + stem : a.out;
+  RunPolicy policy;
   try {
     load_scene(a.scene, a.sets);  // bad input stops here, before any run starts
     if (!a.line.empty()) parse_grid_line(a.line);
-    run_policy(a.jobs, a.fresh, a.launcher);
+    policy = run_policy(a.jobs, a.fresh, a.launcher);
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return exit_bad_input;
@@ -174,16 +175,13 @@ int pair(const PairArgs& a) {
     std::cerr << "error: cannot create " << dir << ": " << ec.message() << "\n";
     return exit_bad_input;
   }
-  std::vector<RunRequest> requests;
-  const std::vector<SolidBackend>& pair = solid_backends();  // the registry's first two
-  for (size_t k = 0; k < 2; ++k)
-    requests.push_back({a.scene, pair.at(k).name(), dir + "/" + pair.at(k).name() + ".h5", a.sets});
+  std::vector<RunRequest> requests = pair_requests(a.scene, a.sets, dir);
   if (!a.quiet && !a.json)
-    std::cout << fmt::format("running {} with {} and {} ({} at a time) into {}/\n", a.scene, pair.at(0).name(),
-                             pair.at(1).name(), a.jobs, dir);
+    std::cout << fmt::format("running {} with {} and {} ({} at a time) into {}/\n", a.scene, requests[0].backend,
+                             requests[1].backend, a.jobs, dir);
   std::vector<RunOutcome> res;
   try {
-    res = run_requests(requests, run_policy(a.jobs, a.fresh, a.launcher));
+    res = run_requests(requests, policy);
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return exit_bad_input;
@@ -199,7 +197,7 @@ int pair(const PairArgs& a) {
     blew_up = true;
   }
   try {
-    RunComparison c = compare_runs(dir + "/sls.h5", dir + "/zfm.h5", {}, a.line);
+    RunComparison c = compare_runs(requests[0].out, requests[1].out, {}, a.line);
     nlohmann::json j = comparison_json(c);
     j["scene"] = a.scene;
     j["sets"] = a.sets;

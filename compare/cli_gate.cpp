@@ -65,7 +65,7 @@ double run_metric(const std::string& metric, bool blew_up, const RunFacts& f) {
 std::vector<RunRequest> gate_requests(const Gate& g, const std::string& dir) {
   if (!g.ladder.empty())
     return ladder_requests(g.scene, g.sets, {g.backend}, ladder_levels(load_scene(g.scene, g.sets), g.ladder), g.time, dir);
-  if (g.backend == "pair") return {{g.scene, "sls", dir + "/sls.h5", g.sets}, {g.scene, "zfm", dir + "/zfm.h5", g.sets}};
+  if (g.backend == "pair") return pair_requests(g.scene, g.sets, dir);
   return {{g.scene, g.backend, dir + "/run.h5", g.sets}};
 }
 
@@ -143,7 +143,9 @@ GateResult evaluate(const Gate& g, const std::string& dir, const RunPolicy& poli
   }
   // Gates on the same scene, back-end and overrides share one run.
   std::vector<RunRequest> one = gate_requests(g, dir);
-  const RunOutcome o = cached_runs(one, {1, policy.reuse}, &runs).front();
+  RunPolicy single = policy;  // the same launcher, one run
+  single.jobs = 1;
+  const RunOutcome o = cached_runs(one, single, &runs).front();
   const RunRequest& req = one.front();
   res.seconds = o.wall_s;
   if (o.exit_code == exit_bad_input || !std::filesystem::exists(req.out)) {

@@ -212,6 +212,16 @@ std::vector<RunOutcome> run_requests(const std::vector<RunRequest>& all, const R
   return out;
 }
 
+std::vector<RunRequest> pair_requests(const std::string& scene, const std::vector<std::string>& sets,
+                                      const std::string& dir) {
+  std::vector<RunRequest> pair;
+  for (size_t k = 0; k < 2; ++k) {
+    const std::string& name = solid_backends().at(k).name();
+    pair.push_back({scene, name, dir + "/" + name + ".h5", sets});
+  }
+  return pair;
+}
+
 std::string run_key(const RunRequest& r) {
   std::string key = r.scene + "|" + r.backend;
   for (const std::string& s : r.sets) key += "|" + s;

@@ -70,6 +70,11 @@ std::vector<RunRequest> ladder_requests(const std::string& scene, const std::vec
                                        const std::vector<std::string>& backends, const std::vector<LadderLevel>& levels,
                                        double time, const std::string& dir);
 
+/// The two runs of a pair (fsiv pair, a gate with backend = "pair"): the registry's first
+/// two back-ends (solid_backends), into DIR/NAME.h5.
+std::vector<RunRequest> pair_requests(const std::string& scene, const std::vector<std::string>& sets,
+                                      const std::string& dir);
+
 /// A run's work for ordering a batch, largest first: cells times cells across (the steps
 /// a unit of time takes at a fixed CFL number) times the simulated time. 0 if its scene
 /// does not load.
