@@ -77,7 +77,9 @@ void FluidLayers::advance(const LevelSetTools::VelocityAt& velocity, double t, d
   }
 }
 
-void FluidLayers::add_surface_tension(const CellField& rho, VelocityField& accel) const {
+bool FluidLayers::surface_force(VelocityField& force) const {
+  force.u.fill(0.0);
+  force.v.fill(0.0);
   const double eps = settings_.half_width;
   CellField kappa(grid_), h(grid_);
   for (size_t k = 0; k < phi_.size(); ++k) {
@@ -86,21 +88,18 @@ void FluidLayers::add_surface_tension(const CellField& rho, VelocityField& accel
     tools_.curvature(phi_[k], kappa, settings_.curvature_at_interface);
     for (int j = -CellField::ghost; j < grid_.ny + CellField::ghost; ++j)
       for (int i = -CellField::ghost; i < grid_.nx + CellField::ghost; ++i) h(i, j) = smoothed_heaviside(phi_[k](i, j), eps);
-    for (int j = 0; j < accel.u.nj(); ++j)
-      for (int i = 0; i < accel.u.ni(); ++i) {
+    for (int j = 0; j < force.u.nj(); ++j)
+      for (int i = 0; i < force.u.ni(); ++i) {
         double dh = h(i, j) - h(i - 1, j);
-        if (dh == 0.0) continue;
-        double rho_f = 0.5 * (rho(i - 1, j) + rho(i, j));
-        accel.u(i, j) -= sigma * 0.5 * (kappa(i - 1, j) + kappa(i, j)) * dh / (grid_.dx * rho_f);
+        if (dh != 0.0) force.u(i, j) -= sigma * 0.5 * (kappa(i - 1, j) + kappa(i, j)) * dh / grid_.dx;
       }
-    for (int j = 0; j < accel.v.nj(); ++j)
-      for (int i = 0; i < accel.v.ni(); ++i) {
+    for (int j = 0; j < force.v.nj(); ++j)
+      for (int i = 0; i < force.v.ni(); ++i) {
         double dh = h(i, j) - h(i, j - 1);
-        if (dh == 0.0) continue;
-        double rho_f = 0.5 * (rho(i, j - 1) + rho(i, j));
-        accel.v(i, j) -= sigma * 0.5 * (kappa(i, j - 1) + kappa(i, j)) * dh / (grid_.dy * rho_f);
+        if (dh != 0.0) force.v(i, j) -= sigma * 0.5 * (kappa(i, j - 1) + kappa(i, j)) * dh / grid_.dy;
       }
   }
+  return true;
 }
 
 double FluidLayers::max_stable_dt() const {

@@ -9,16 +9,18 @@
 /// Properties smear with the Heaviside of half width eps (eq. 12-14), at n+1/2:
 ///   phi^{n+1/2} = (phi^n + phi^{n+1}) / 2                                  (eq. 26)
 ///   w_k = 1 - H(phi_k) (k >= 1),  w_0 = prod_k H(phi_k),  rho = sum w rho_k / sum w.
-/// Surface tension is the CSF force of eq. (9) in balanced-force form (Francois et
-/// al. 2006): on an x-face,
-///   F = -(sigma / rho_f) kappa_f (H(phi_i) - H(phi_{i-1})) / dx,
-/// the same difference as the pressure gradient, so that a constant curvature is
-/// balanced exactly by a pressure jump; kappa_f averages the two cells' curvature,
-/// each carried to the zero contour along its normal (scene key interface.curvature,
-/// LevelSetTools::curvature). Read at the cells' own level sets instead, a drop's
-/// curvature varies across the band by O(eps / R^2) and the force is not a gradient:
-/// a viscous drop at rest (32^2) kept currents of 3.6e-4; carried, they fall to 3.8e-5
-/// (8.1e-7 at 64^2) with re-initialization every two steps, and decay further without it.
+/// Surface tension is the CSF force of eq. (9) in balanced-force form (Francois et al.
+/// 2006), a force per unit volume on the faces: on an x-face
+///   f = -sigma kappa_f (H(phi_i) - H(phi_{i-1})) / dx,
+/// the same difference as the pressure gradient. The stepper divides it by the same face
+/// densities as the pressure gradient (those at n+1/2), so that a constant curvature is
+/// balanced exactly by a pressure jump, and reads it at the moved interface phi^{n+1}
+/// (simulation.hpp). kappa_f averages the two cells' curvature, each carried to the zero
+/// contour along its normal (scene key interface.curvature, LevelSetTools::curvature).
+/// Read at the cells' own level sets instead, a drop's curvature varies across the band
+/// by O(eps / R^2) and the force is not a gradient: a viscous drop at rest (32^2) kept
+/// currents of 3.6e-4; carried, they fall to 3.8e-5 (8.1e-7 at 64^2) with
+/// re-initialization every two steps, and decay further without it.
 /// With phi < 0 inside, kappa = 1/R for a disk and p_in - p_out = sigma / R.
 #include <limits>
 #include <memory>
@@ -48,8 +50,9 @@ class FluidModel {
   virtual bool uniform_viscosity() const = 0;
   /// Moves the interfaces from t to t + dt.
   virtual void advance(const LevelSetTools::VelocityAt& velocity, double t, double dt) = 0;
-  /// Adds the surface-tension acceleration at the current interfaces; rho has ghosts.
-  virtual void add_surface_tension(const CellField& rho, VelocityField& accel) const = 0;
+  /// Writes the surface-tension force per unit volume of the current interfaces on the
+  /// faces; false, the field untouched, when there is none.
+  virtual bool surface_force(VelocityField& force) const = 0;
   /// Capillary term of eq. (29), sqrt((rho_1 + rho_2) dx^3 / (8 pi sigma)); +inf if none.
   virtual double max_stable_dt() const = 0;
   /// Names of the regions (fluids after the first) and their current volumes.
@@ -69,7 +72,7 @@ class SingleFluid final : public FluidModel {
   bool properties_change() const override { return false; }
   bool uniform_viscosity() const override { return true; }
   void advance(const LevelSetTools::VelocityAt&, double, double) override {}
-  void add_surface_tension(const CellField&, VelocityField&) const override {}
+  bool surface_force(VelocityField&) const override { return false; }
   double max_stable_dt() const override { return std::numeric_limits<double>::infinity(); }
   std::vector<std::string> region_names() const override { return {}; }
   std::vector<double> region_volumes() const override { return {}; }
@@ -105,7 +108,7 @@ class FluidLayers final : public FluidModel {
   bool properties_change() const override { return true; }
   bool uniform_viscosity() const override;
   void advance(const LevelSetTools::VelocityAt& velocity, double t, double dt) override;
-  void add_surface_tension(const CellField& rho, VelocityField& accel) const override;
+  bool surface_force(VelocityField& force) const override;
   double max_stable_dt() const override;
   std::vector<std::string> region_names() const override;
   std::vector<double> region_volumes() const override;

@@ -60,7 +60,7 @@ Simulation::Simulation(const Scene& scene, std::unique_ptr<SolidModel> solid)
       solid_(solid ? std::move(solid) : std::make_unique<NoSolid>()),
       advection_(make_advection(scene)),
       forces_(make_forces(scene)),
-      vel_(grid_), accel_(grid_),
+      vel_(grid_), accel_(grid_), surface_force_(grid_),
       p_(grid_), rho_(grid_), mu_(grid_),
       viscous_(fluid_->uniform_viscosity() && ops_.laplacian_form_is_exact() ? ViscousForm::vector_laplacian
                                                                            : ViscousForm::strain_rate,
@@ -94,6 +94,7 @@ Simulation::Simulation(const Scene& scene, std::unique_ptr<SolidModel> solid)
   ops_.layout().scatter(U, vel_);
   bc_.fill_ghosts(vel_, t_);
   compute_forces(t_, accel_);
+  add_surface_tension(accel_);
   Vector F;
   ops_.layout().gather(accel_, F);
   project(F, 1.0, true, 0.0);
@@ -156,6 +157,20 @@ void Simulation::update_face_masses() {
     double rho_face = f.is_u ? 0.5 * (rho_(f.i - 1, f.j) + rho_(f.i, f.j))
                              : 0.5 * (rho_(f.i, f.j - 1) + rho_(f.i, f.j));
     rho_m_[k] = rho_face * layout.face_volume()[k];
+  }
+}
+
+void Simulation::add_surface_tension(VelocityField& accel) {
+  VelocityField& force = surface_force_;
+  if (!fluid_->surface_force(force)) return;
+  const VelocityLayout& layout = ops_.layout();
+  for (int k = 0; k < layout.size(); ++k) {
+    const auto& f = layout.face(k);
+    double per_mass = layout.face_volume()[k] / rho_m_[k];
+    if (f.is_u)
+      accel.u(f.i, f.j) += force.u(f.i, f.j) * per_mass;
+    else
+      accel.v(f.i, f.j) += force.v(f.i, f.j) * per_mass;
   }
 }
 
@@ -224,7 +239,6 @@ void Simulation::compute_forces(double t, VelocityField& accel, PhaseTimes* time
   {
     ScopedPhase timer(slots, Phase::forces, declared_);
     for (const auto& f : forces_) f->add(grid_, t, accel);
-    fluid_->add_surface_tension(rho_, accel);
   }
   {
     ScopedPhase timer(slots, Phase::coupling, declared_);
@@ -318,6 +332,10 @@ StepRecord Simulation::step_flow(double dt) {
   if (fluid_->properties_change()) {  // moving interfaces: rho, mu and the matrices at n+1/2
     ScopedPhase timer(rec.phase_s, Phase::properties);
     update_properties();
+  }
+  {  // of the moved interfaces, per unit mass of the faces' n+1/2 densities
+    ScopedPhase timer(rec.phase_s, Phase::forces, declared_);
+    add_surface_tension(accel_);
   }
   {
     ScopedPhase timer(rec.phase_s, Phase::advection, declared_);

@@ -3,9 +3,11 @@
 /// The shared fluid stepper: one time step of the two-step fractional method of
 /// the SLS paper's eq. (24)-(28), as named phases (phase_timer.hpp):
 ///
-///   forces       F^n = g + forcing(t^{n+1/2}) + surface tension + solid coupling  eq. 9,10,20,25
+///   forces       F^n = g + forcing(t^{n+1/2}) + solid coupling                  eq. 10,20,25
 ///   interfaces   advance the solid (and fluid interfaces) with u^n               eq. 21-23
 ///   properties   rho, mu at n+1/2 (rebuild matrices only if they changed)        eq. 12, 26
+///   (forces)     + surface tension of the moved interfaces phi^{n+1}, per unit   eq. 9
+///                mass of the n+1/2 face densities (timed with the forces)
 ///   advection    N^{n+1/2} = 3/2 N(u^n) - 1/2 N(u^{n-1})  (absent when Stokes)   eq. 24
 ///   viscous      Crank-Nicolson: (rho M/dt + K/2) u* = rho M/dt u^n - K/2 u^n
 ///                (K split into u and v blocks when mu is uniform, operators.hpp);
@@ -23,6 +25,14 @@
 /// time, and the rotational term -theta mu div u* removes the slowly relaxing splitting
 /// mode of the plain incremental form (measured on the Stokes cavity: the steady
 /// residual fell at e^{-3.4 t} without it, below 1e-12 by t = 0.8 with it).
+/// The surface tension is read after the interfaces moved, divided by the face densities
+/// the pressure gradient is divided by. Read before, at phi^n and over the n-1/2 densities,
+/// its ratio to the n+1/2 face masses is not 1 where the band's density changes in the
+/// step, and the interface is moved and the velocity kicked from the same old state (an
+/// explicit Euler step of the capillary oscillator): a nearly inviscid drop's mode-2
+/// oscillation (nu = 1e-4, 25 cells across) then damped at 0.14 against Lamb's 0.002,
+/// halving with dt. With the force of phi^{n+1} the pair is a symplectic Euler step,
+/// which keeps the oscillator's amplitude: 0.0067 (test_capillary_oscillation.cpp).
 /// eq. (27)-(28) are unchanged with phi in place of p. The pressure starts as the one that balances the initial forces
 /// (P p0 = -D~ F(t0)), so that a fluid at rest under gravity stays at rest from step 1.
 #include <memory>
@@ -120,6 +130,8 @@ class Simulation {
   /// F at time t: body forces and the solid's coupling force (the forces phase).
   /// Zeroes `accel` and adds each present force, timing it into `times` when given.
   void compute_forces(double t, VelocityField& accel, PhaseTimes* times = nullptr) const;
+  /// Adds the fluid model's surface-tension force divided by the faces' densities rho_m_.
+  void add_surface_tension(VelocityField& accel);
   void project(Vector& U, double dt, bool update_pressure, double rotational);
   /// The viscous phase: the predictor u* from u^n, the forces F and p^{n-1/2} (eq. 24).
   Vector predict_velocity(const Vector& U_old, double dt, double theta, int& iterations);
@@ -135,7 +147,7 @@ class Simulation {
   BodyForces forces_;
   PhaseSet declared_{};  ///< the phases this scene's modules make it pay for (timed)
 
-  VelocityField vel_, accel_;
+  VelocityField vel_, accel_, surface_force_;
   CellField p_, rho_, mu_;
   std::vector<CellField> prescribed_cells_;  ///< a steady prescribed velocity at the cells
   Vector rho_m_, inv_rho_m_, weights_, strain_offset_now_, wall_term_;

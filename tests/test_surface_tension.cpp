@@ -1,7 +1,6 @@
 // Surface tension (balanced-force CSF on the level set): Laplace's law for a static drop,
 // planar and axisymmetric; its spurious currents under refinement; their decay with
-// gravity off; and (label long) Lamb's frequency of an oscillating drop.
-#include <Eigen/Dense>
+// gravity off. Oscillating drops: test_capillary_oscillation.cpp.
 #include <cmath>
 #include <cstdio>
 
@@ -145,45 +144,20 @@ TEST_CASE("Balanced force with interface.reinit_tolerance = 0.05: currents decay
   CHECK(w[3] < w[2]);
 }
 
-TEST_CASE("Oscillating drop, n = 2, density ratio 1000: Lamb's frequency within 3 %", "[surface_tension][long]") {
-  Simulation sim(test::scene("oscillating_drop"), nullptr);
-  const auto& layers = dynamic_cast<const FluidLayers&>(sim.fluid());
-  // The mode-2 amplitude a2 of the interface, r(theta) = r0 + a2 cos 2 theta + b2 sin 2 theta,
-  // by least squares over the cells within 1.5 dx of it, each giving r = |x - c| - phi
-  // (phi is a distance there). Its zero crossings are half periods of mode 2 alone: the
-  // x-extent on one row (the first version of this test) mixes in modes 4 and 6, and
-  // the slow growth of the drop's area (2 % over the run) moves its mean, which biased
-  // the crossings by +1.2 % of the period.
-  auto mode_2 = [&]() {
-    const Grid& g = sim.grid();
-    const CellField& phi = layers.level_set(0);
-    Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
-    Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
-    for (int j = 0; j < g.ny; ++j)
-      for (int i = 0; i < g.nx; ++i) {
-        if (std::fabs(phi(i, j)) >= 1.5 * g.dx) continue;
-        double x = g.x_cell(i) - 1.0, y = g.y_cell(j) - 1.0, th = std::atan2(y, x);
-        Eigen::Vector3d basis(1.0, std::cos(2 * th), std::sin(2 * th));
-        normal += basis * basis.transpose();
-        rhs += basis * (std::hypot(x, y) - phi(i, j));
-      }
-    return normal.ldlt().solve(rhs)(1);
-  };
-  std::vector<double> t{0.0}, a2{mode_2()};
+TEST_CASE("Static drop at La = 12000, 64^2: spurious currents below 1e-5 after the start-up", "[surface_tension]") {
+  // max |u| sqrt(rho D / sigma), measured: 1.4e-4 over t in (0, 0.25] (the start-up), 1.5e-5
+  // at t = 0.5, 1.5e-5 largest over (1, 2] and 2.2e-6 over (2, 3]; the viscous time
+  // rho D^2 / mu is 78.
+  const double scale = std::sqrt(0.8);
+  Simulation sim(test::scene("static_drop", {"grid.nx=64", "grid.ny=64", "time.end=3"}), nullptr);
+  double startup = 0, late = 0;
   while (sim.time() < sim.scene().t_end - 1e-12) {
-    sim.step(sim.next_dt());
-    t.push_back(sim.time());
-    a2.push_back(mode_2());
+    double m = sim.step(sim.next_dt()).max_velocity * scale;
+    if (sim.time() <= 0.25) startup = std::max(startup, m);
+    if (sim.time() > 2.0) late = std::max(late, m);
   }
-  std::vector<double> crossings;
-  for (size_t k = 1; k < a2.size(); ++k)
-    if (a2[k - 1] * a2[k] < 0) crossings.push_back(t[k - 1] + (t[k] - t[k - 1]) * a2[k - 1] / (a2[k - 1] - a2[k]));
-  REQUIRE(crossings.size() >= 3);
-  double period = 2.0 * (crossings.back() - crossings.front()) / static_cast<double>(crossings.size() - 1);
-  const double R = 0.25, sigma = 1.0, rho_in = 1.0, rho_out = 0.001;
-  double lamb = 2 * M_PI / std::sqrt(6.0 * sigma / ((rho_in + rho_out) * R * R * R));
-  std::printf("oscillating drop: mode-2 period %.4f, Lamb %.4f, error %+.2f %% (%zu zero crossings of a2; "
-              "a2 = %.4f at t = 0)\n",
-              period, lamb, 100 * (period / lamb - 1), crossings.size(), a2.front());
-  CHECK(period == Approx(lamb).epsilon(0.03));
+  std::printf("static drop 64^2, La = 12000: max|u| sqrt(rho D / sigma) over t in (0, 0.25] %.3e, (2, 3] %.3e\n", startup,
+              late);
+  CHECK(late < 1e-5);
+  CHECK(late < 0.1 * startup);
 }
