@@ -18,8 +18,13 @@
 /// curl (psi z) with psi = I_n(k r) sin n theta), k^2 = s / nu, with the kinematic
 /// condition, no tangential stress, and the normal stress balancing the capillary
 /// pressure of the displaced surface (curvature change (n - 1)(n + 2) eta / R^2 for the
-/// sphere, (n^2 - 1) eta / R^2 for the column) - the eigenvalue problem Chandrasekhar
-/// (1961, Hydrodynamic and Hydromagnetic Stability, section 98) solves for the sphere.
+/// sphere, (n^2 - 1) eta / R^2 for the column): for the sphere the eigenvalue problem of
+/// Reid (1960, Q. Appl. Math. 18, 86) and Chandrasekhar (1961, Hydrodynamic and
+/// Hydromagnetic Stability); the column's is its planar analogue, derived the same way.
+/// Checked (test_capillary_oscillation): as mu -> 0 the roots tend to Lamb's omega and
+/// gamma; with R = 0.5, sigma = rho = 1 the decay is below Lamb's by 0.28 % (sphere) and
+/// 0.42 % (column) at mu = 1e-4, 1.9 % and 1.7 % at 1e-3, 6.2 % and 5.6 % at 1e-2: from
+/// 1e-3 to 1e-2 the next term grows as sqrt(mu).
 /// The surrounding fluid enters only through its inertia in the inviscid limit: rho is
 /// replaced by rho_in + n rho_out / (n + 1) (sphere) or rho_in + rho_out (column).
 #include <cmath>
@@ -78,6 +83,8 @@ struct DropMode {
   C determinant(C s) const {
     const double R = radius, nu = mu / rho_in, m = n;
     C k = std::sqrt(s / nu), z = k * R, g;  // g = z f'(z) / f(z)
+    if (std::abs(z) > 300)
+      throw std::runtime_error("capillary_theory: |k R| > 300, the series loses its digits; Lamb's limits hold there");
     bessel_ratios(z, g);
     const double curv = sphere ? (m - 1) * (m + 2) : (m * m - 1);
     const double l = sphere ? m * (m + 1) : m;  // u_r of the vortical part: l f / r

@@ -166,6 +166,28 @@ void check_ladder(const std::string& name, const LadderBounds& bound) {
 
 }  // namespace
 
+TEST_CASE("Normal-mode theory: the exact roots tend to Lamb's as the viscosity vanishes", "[surface_tension]") {
+  for (bool sphere : {true, false}) {
+    std::vector<double> off;
+    for (double mu : {1e-4, 1e-3, 1e-2}) {
+      test::DropMode m;
+      m.sphere = sphere;
+      m.mu = mu;
+      std::complex<double> s = m.rate();
+      off.push_back(1 - -s.real() / m.lamb_decay());
+      std::printf("%s, mu = %.0e: omega %.6f (Lamb %.6f), decay %.6f (Lamb %.6f)\n", sphere ? "sphere" : "column", mu,
+                  s.imag(), m.lamb_omega(), -s.real(), m.lamb_decay());
+      CHECK(s.imag() < m.lamb_omega());
+      CHECK(s.imag() > (1 - 0.5 * mu) * m.lamb_omega());
+    }
+    // Below Lamb's, by a next term that grows as sqrt(mu) from 1e-3 to 1e-2 (a ratio of
+    // sqrt(10) = 3.16; measured 3.26 and 3.27) and is under 0.5 % at 1e-4 (0.28 %, 0.42 %).
+    CHECK(off[0] > 0);
+    CHECK(off[2] / off[1] == Approx(std::sqrt(10.0)).epsilon(0.15));
+    CHECK(off[0] < 0.005);
+  }
+}
+
 TEST_CASE("Capillary oscillation of a sphere (axisymmetric, Oh = 0.01): period and decay converge", "[surface_tension]") {
   // Measured: period +3.68, +1.09, +0.34 %; decay -18.4, -6.4, -2.1 % (orders 1.68 and 1.65).
   check_ladder("oscillating_drop_axisym", {0.015, 0.08, 0.005, 0.03, 1.4});
