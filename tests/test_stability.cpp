@@ -388,16 +388,17 @@ TEST_CASE("The droplet case, coarse: both back-ends complete and their curves ag
 }
 
 TEST_CASE("The droplet case at dx = 0.8 um: the pinch-off's two velocity peaks agree within 1 %", "[stability][long]") {
-  // 100 x 250, eps = 1.6 um, to t = 70 us; about 25 minutes a back-end. The draining neck
-  // pinches off onto the sphere at about 58 us and again at about 63 us (data/README.md);
-  // each pinch-off drives the max water velocity to a peak, 15 and 21.5 m/s.
+  // 100 x 250, eps = 1.6 um, to t = 70 us; about 14 minutes a back-end. The draining neck
+  // pinches off onto the sphere at about 56.4 us and again at about 60.5 us
+  // (data/README.md); each pinch-off drives the max water velocity to a peak, 15.9 and
+  // 18.7 m/s. Measured: 0.26 % and 2.1 % apart, so the second check does not hold yet.
   const std::vector<std::string> fine{"grid.nx=100", "grid.ny=250", "interface.half_width=1.6"};
   DropletCurve sls = droplet_curve("sls", fine), zfm = droplet_curve("zfm", fine);
   CHECK(sls.completed);
   CHECK(zfm.completed);
   CHECK(sls.volume_change < 1e-2);
   CHECK(zfm.volume_change < 1e-2);
-  for (auto [t0, t1] : {std::pair{56.0, 59.5}, std::pair{61.5, 65.0}}) {
+  for (auto [t0, t1] : {std::pair{55.0, 58.0}, std::pair{59.0, 62.5}}) {
     auto [us, ts] = sls.peak(t0, t1);
     auto [uz, tz] = zfm.peak(t0, t1);
     const double gap = std::fabs(us - uz) / std::max(us, uz);
