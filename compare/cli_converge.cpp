@@ -79,10 +79,7 @@ int converge(const ConvergeArgs& a) {
       load_scene(a.scene, sets);
     }
     parse_grid_line(a.line);
-  } catch (const SceneError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return exit_bad_input;
-  } catch (const std::exception& e) {
+  } catch (const std::exception& e) {  // SceneError, and a bad --line or ladder
     std::cerr << "error: " << e.what() << "\n";
     return exit_bad_input;
   }

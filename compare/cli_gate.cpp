@@ -183,15 +183,9 @@ std::string xml_escape(const std::string& s) {
 
 int gate(const GateArgs& a) {
   std::vector<Gate> gates;
-  try {
-    gates = read_gate_file(a.file);
-  } catch (const SceneError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return exit_bad_input;
-  }
-  std::string dir = a.out.empty() ? "gate-" + std::filesystem::path(a.file).stem().string() : a.out;
   RunPolicy policy;
   try {
+    gates = read_gate_file(a.file);
     const GateLauncher file = read_gate_launcher(a.file);
     policy = run_policy(a.jobs, a.fresh,
                         with_defaults(a.launcher, {file.launcher, file.partition, file.time, file.mem, file.cpus_per_task}));
@@ -202,6 +196,7 @@ int gate(const GateArgs& a) {
     std::cerr << "error: " << e.what() << "\n";
     return exit_bad_input;
   }
+  std::string dir = a.out.empty() ? "gate-" + std::filesystem::path(a.file).stem().string() : a.out;
   std::vector<GateResult> results;
   int failures = 0;
   std::map<std::string, size_t> by_name;
