@@ -1,8 +1,10 @@
-// fsiv converge: a grid ladder of one scene per back-end, errors against the finest run,
-// observed orders, and error against run time.
+// fsiv converge: a ladder (grid, time step, both, or any numeric scene key) of one scene
+// per back-end; quantities measured in every run, errors against a reference, observed
+// orders, uncertainty bands, diagnostics, the pair's verdict, and error against run time.
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -12,18 +14,19 @@
 #include "cli.hpp"
 #include "cli_commands.hpp"
 #include "cli_launcher.hpp"
-#include "line_sample.hpp"
+#include "convergence_study.hpp"
 #include "solid_factory.hpp"
-#include "study_runs.hpp"
+#include "study_tables.hpp"
 
 namespace fsiv {
 
 namespace {
 
 struct ConvergeArgs {
-  std::string scene, out, line, norm = "l2", backends = "sls,zfm", ladder;
-  std::vector<std::string> sets;
-  double time = 0;
+  std::string scene, out, line, norm = "l2", backends = "sls,zfm", ladder, refine = "grid", reference = "extrapolated";
+  std::string order_range = "0.5,2.1";
+  std::vector<std::string> sets, quantities;
+  double time = 0, dt = 0, floor = 0;
   int jobs = default_jobs();
   bool json = false, no_report = false, fresh = false;
   LauncherArgs launcher;
@@ -37,97 +40,73 @@ std::vector<std::string> split(const std::string& text) {
   return parts;
 }
 
-/// The table of one ladder: cells, h, the three norms, the order in the chosen norm, run time.
-std::string ladder_table(const LadderStudy& s, const std::string& norm) {
-  std::ostringstream out;
-  out << fmt::format("{} (error of u against the {}-cell run)\n", s.backend, s.levels.back().cells);
-  out << fmt::format("{:>6} {:>11} {:>11} {:>11} {:>11} {:>8} {:>9}\n", "cells", "h", "L1", "L2", "Linf",
-                     "order", "wall_s");
-  for (size_t k = 0; k < s.errors.size(); ++k)
-    out << fmt::format("{:>6} {:>11.4e} {:>11.4e} {:>11.4e} {:>11.4e} {:>8} {:>9.2f}\n", s.levels[k].cells,
-                       s.levels[k].h, s.errors[k].l1, s.errors[k].l2, s.errors[k].linf,
-                       k == 0 ? std::string("") : fmt::format("{:.3f}", s.orders.pairwise[k - 1]), s.runs[k].wall_s);
-  out << fmt::format("{:>6} {:>11} {:>47} {:>9.2f}\n", s.levels.back().cells, "reference", "", s.runs.back().wall_s);
-  out << fmt::format("least-squares order ({}): {:.3f}\n", norm, s.orders.least_squares);
-  return out.str();
+StudySpec study_spec(const ConvergeArgs& a) {
+  StudySpec s;
+  s.scene = a.scene;
+  s.sets = a.sets;
+  s.backends = split(a.backends);
+  const std::vector<std::string> known = built_solid_backends();
+  for (const auto& b : s.backends)
+    if (std::find(known.begin(), known.end(), b) == known.end())
+      throw std::invalid_argument("--backends: '" + b + "' is not a solid back-end; built: " + built_solid_backend_list());
+  s.ladder.refine = a.refine;
+  s.ladder.values = parse_ladder_values(a.ladder, "--ladder");
+  s.ladder.dt = a.dt;
+  if (!a.line.empty()) s.quantities.push_back(parse_quantity("u@" + a.line));
+  for (const std::string& q : a.quantities) s.quantities.push_back(parse_quantity(q));
+  s.reference = parse_reference(a.reference);
+  s.norm = a.norm;
+  s.time = a.time;
+  s.floor = a.floor;
+  const std::vector<double> range = parse_ladder_values(a.order_range, "--order-range");
+  if (range.size() != 2 || !(range[0] < range[1]))
+    throw std::invalid_argument("--order-range reads MIN,MAX with MIN < MAX, e.g. 0.5,2.1");
+  s.range = {range[0], range[1]};
+  return s;
 }
 
 int converge(const ConvergeArgs& a) {
-  std::vector<int> cells;
+  StudySpec spec;
   try {
-    for (const auto& c : split(a.ladder)) {
-      size_t used = 0;
-      int n = 0;
-      try {
-        n = std::stoi(c, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != c.size())
-        throw std::invalid_argument("--ladder: '" + c + "' is not a cell count; give them comma-separated, e.g. 51,101,201");
-      cells.push_back(n);
-    }
-    const std::vector<std::string> known = built_solid_backends();
-    for (const auto& b : split(a.backends))
-      if (std::find(known.begin(), known.end(), b) == known.end())
-        throw std::invalid_argument("--backends: '" + b + "' is not a solid back-end; built: " +
-                                    built_solid_backend_list());
-    Scene base = load_scene(a.scene, a.sets);
-    for (const LadderLevel& l : ladder_levels(base, cells)) {  // every level's scene is valid before any run
-      std::vector<std::string> sets = a.sets;
-      sets.insert(sets.end(), l.sets.begin(), l.sets.end());
-      load_scene(a.scene, sets);
-    }
-    parse_grid_line(a.line);
-  } catch (const std::exception& e) {  // SceneError, and a bad --line or ladder
+    spec = study_spec(a);
+    check_study(spec);
+  } catch (const std::exception& e) {  // SceneError, and a bad ladder, quantity or reference
     std::cerr << "error: " << e.what() << "\n";
     return exit_bad_input;
   }
+  const Scene base = load_scene(a.scene, a.sets);
+  if (spec.ladder.refine == "grid" && base.dt_fixed)
+    std::cerr << fmt::format("note: time.dt = {:g} is fixed on every level of this grid ladder; --refine both scales it\n",
+                             *base.dt_fixed);
+  else if (spec.ladder.refine == "grid" && base.dt_max > 0)
+    std::cerr << fmt::format("note: time.dt_max = {:g} caps the step on every level of this grid ladder\n", base.dt_max);
   std::string dir = a.out.empty() ? "converge-" + std::filesystem::path(a.scene).stem().string() : a.out;
   std::filesystem::create_directories(dir);
-  std::vector<LadderStudy> studies;
+  StudyResult result;
   try {
-    studies = run_ladders(a.scene, a.sets, split(a.backends), cells, a.line, a.norm, a.time, dir,
-                          run_policy(a.jobs, a.fresh, a.launcher));
+    result = run_study(spec, dir, run_policy(a.jobs, a.fresh, a.launcher));
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return exit_bad_input;
   }
-  nlohmann::json j{{"scene", a.scene},
-                   {"sets", a.sets},
-                   {"line", a.line},
-                   {"norm", a.norm},
-                   {"metric", fmt::format("{} error of u on {} against the finest run", a.norm, a.line)}};
-  std::string tables;
-  bool failed = false;
-  for (const LadderStudy& s : studies) {
-    nlohmann::json l{{"failure", s.failure}, {"runs", nlohmann::json::array()}};
-    for (size_t k = 0; k < s.levels.size(); ++k) {
-      nlohmann::json r{{"cells", s.levels[k].cells}, {"h", s.levels[k].h}, {"wall_s", s.runs[k].wall_s},
-                       {"exit_code", s.runs[k].exit_code}};
-      if (k < s.errors.size())
-        r.update({{"error", s.errors[k].get(a.norm)}, {"l1", s.errors[k].l1}, {"l2", s.errors[k].l2},
-                  {"linf", s.errors[k].linf}});
-      l["runs"].push_back(r);
-    }
-    if (s.failure.empty()) {
-      l["orders"] = {{"pairwise", s.orders.pairwise}, {"least_squares", s.orders.least_squares}};
-      tables += ladder_table(s, a.norm) + "\n";
-    } else {
-      failed = true;
-      tables += s.backend + ": " + s.failure + "\n";
-    }
-    j["ladders"][s.backend] = l;
-  }
+  const std::string tables = study_text(spec, result);
+  nlohmann::json j = study_json(spec, result);
   j["table"] = tables;
   std::ofstream(dir + "/converge.json") << j.dump(2) << "\n";
+  std::ofstream(dir + "/converge.md") << study_markdown(spec, result);
+  std::ofstream(dir + "/converge.tex") << study_latex(spec, result);
   if (a.json)
     std::cout << j.dump(2) << "\n";
   else
     std::cout << tables;
   if (!a.no_report)
     if (int rc = make_report(dir, true); rc != exit_ok) return rc;
-  if (!a.json && !a.no_report) std::cout << "report     " << dir << "/report.html\n";
+  if (!a.json) {
+    std::cout << "tables     " << dir << "/converge.md, " << dir << "/converge.tex\n";
+    if (!a.no_report) std::cout << "report     " << dir << "/report.html\n";
+  }
+  bool failed = false;
+  for (const BackendStudy& s : result.backends) failed = failed || !s.failure.empty();
   return failed ? exit_blew_up : exit_ok;
 }
 
@@ -135,15 +114,25 @@ int converge(const ConvergeArgs& a) {
 
 CommandRunner add_converge_command(CLI::App& app) {
   auto a = std::make_shared<ConvergeArgs>();
-  CLI::App* c = app.add_subcommand("converge", "Run a grid ladder with each back-end; errors, observed orders, cost");
+  CLI::App* c = app.add_subcommand("converge", "Run a ladder (grid, time step, both, or a scene key) with each back-end; "
+                                               "orders, extrapolated values with a band, the pair's verdict, cost");
   c->add_option("scene", a->scene, "Scene file")->required()->check(CLI::ExistingFile);
-  c->add_option("--ladder", a->ladder, "Cells across y per level, coarse to fine, e.g. 16,32,64 (the last is the reference)")
+  c->add_option("--ladder", a->ladder, "Levels, coarse to fine: cell counts across y (grid, both), time steps (time) "
+                                       "or the key's values (KEY), e.g. 51,101,201")
       ->required();
-  c->add_option("--line", a->line, "Measure u along x=VALUE or y=VALUE")->required();
-  c->add_option("--time", a->time, "End every run at this time (default: the scene's time.end)");
-  c->add_option("--norm", a->norm, "Norm of the order: l1, l2 or linf (default l2)")
+  c->add_option("--refine", a->refine, "What the ladder refines: grid (default), time, both, or a numeric scene key");
+  c->add_option("--dt", a->dt, "--refine both: the coarsest level's time step (halved as the cells double)");
+  c->add_option("--quantity,-q", a->quantities, "What to measure (repeatable; grammar below)")->allow_extra_args(false);
+  c->add_option("--line", a->line, "Shorthand for --quantity u@LINE (x=VALUE or y=VALUE)");
+  c->add_option("--reference", a->reference, "extrapolated (default), finest, exact:NAME_OR_EXPRESSION, file:CSV");
+  c->add_option("--time", a->time, "End every run at this time, and read series there (default: the scene's time.end)");
+  c->add_option("--norm", a->norm, "Norm of a line profile's error: l1, l2 or linf (default l2)")
       ->check(CLI::IsMember({"l1", "l2", "linf"}));
-  c->add_option("--backends", a->backends, "Comma-separated back-ends (default sls,zfm)");
+  c->add_option("--order-range", a->order_range, "Orders taken as reasonable, MIN,MAX (default 0.5,2.1): inside, the "
+                                                 "band's safety factor is 1.25, else 3");
+  c->add_option("--floor", a->floor, "A change at or below this (absolute) is reported as a solver floor (default: "
+                                     "1e-12 of the quantity)");
+  c->add_option("--backends", a->backends, "Comma-separated back-ends (default sls,zfm; the first two get a verdict)");
   c->add_option("--set", a->sets, "Override a scene key in every run (repeatable)")->allow_extra_args(false);
   c->add_option("--out", a->out, "Output folder (default: converge-SCENE-STEM)");
   c->add_option("--jobs", a->jobs, "Runs at once (default: 2 on two or more cores, else 1)")->check(CLI::Range(1, 64));
@@ -151,11 +140,18 @@ CommandRunner add_converge_command(CLI::App& app) {
   c->add_flag("--fresh", a->fresh, "Run every level again even where OUT holds a complete run of the same scene");
   add_launcher_options(c, a->launcher);
   c->add_flag("--json", a->json, "Print converge.json");
-  c->footer("Each level keeps the scene's aspect ratio (nx = N nx0 / ny0). Errors are of u along the line in the\n"
-            "last snapshot, against the finest level interpolated along the line; orders pairwise and by least\n"
-            "squares; wall_s is each run's solver time. A level whose run file in OUT is complete, of the same\n"
-            "resolved scene and newer than fsiv, is reused (--fresh runs it again).\n"
-            "Exit codes: 0 ok, 2 bad input, 3 a run failed.");
+  c->footer(
+      "Quantities: FIELD@x=C or FIELD@y=C (profile along a line), FIELD:l1|l2|linf[:domain|fluid|solid] (over the\n"
+      "domain), FIELD@(X,Y) (a point); FIELD is u, v, p or a cell dataset (solid_phi_s, phi_FLUID). series:NAME\n"
+      "(its value at --time or the end), series:NAME:mean|max|min|amplitude|period|decay[@T0,T1]; interface@x=C\n"
+      "(where the solid's zero level set crosses the line), centroid_x, centroid_y.\n"
+      "References: extrapolated: Richardson from the three finest levels (Celik et al. 2008), Eca-Hoekstra least\n"
+      "squares with four or more; profiles use the norms of successive differences. finest: the finest level (biased\n"
+      "high: a first-order method reads 1.58 at ratio 2). exact:taylor_green | couette_sandwich | axisym_manufactured\n"
+      "or exact:EXPRESSION of x, y, t. file:CSV: coordinate,value rows along the line.\n"
+      "Writes OUT/converge.json, converge.md and converge.tex (tables to paste), report.html. A level whose run file\n"
+      "in OUT is complete, of the same resolved scene and newer than fsiv, is reused (--fresh runs it again).\n"
+      "Exit codes: 0 ok, 2 bad input, 3 a run failed.");
   return [a] { return converge(*a); };
 }
 

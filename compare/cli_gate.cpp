@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -14,9 +15,11 @@
 #include "cli.hpp"
 #include "cli_commands.hpp"
 #include "cli_launcher.hpp"
+#include "convergence_study.hpp"
 #include "gate_file.hpp"
 #include "run_comparison.hpp"
 #include "study_runs.hpp"
+#include "study_tables.hpp"
 
 namespace fsiv {
 
@@ -61,10 +64,49 @@ double run_metric(const std::string& metric, bool blew_up, const RunFacts& f) {
   throw std::logic_error("gate metric '" + metric + "' has no run value");
 }
 
+/// The study of a ladder gate: its back-end, or the first two for a pair.
+StudySpec gate_study(const Gate& g) {
+  StudySpec s;
+  s.scene = g.scene;
+  s.sets = g.sets;
+  if (g.backend == "pair")
+    for (size_t k = 0; k < 2; ++k) s.backends.push_back(solid_backends().at(k).name());
+  else
+    s.backends = {g.backend};
+  s.ladder.refine = g.refine;
+  s.ladder.values = g.ladder;
+  s.ladder.dt = g.dt;
+  s.quantities = {parse_quantity(g.quantity.empty() ? "u@" + g.line : g.quantity)};
+  s.reference = parse_reference(g.reference);
+  s.norm = g.norm;
+  s.time = g.time;
+  s.floor = g.floor;
+  if (g.order_range) s.range = {g.order_range->first, g.order_range->second};
+  return s;
+}
+
+/// A ladder gate's metric (gate_file.hpp lists them).
+double ladder_metric(const std::string& metric, const StudyResult& r) {
+  if (metric == "agree") return r.verdicts.front().verdict == "agree" ? 1.0 : 0.0;
+  if (metric == "verdict_band") return r.verdicts.front().band;
+  if (metric == "verdict_difference") return r.verdicts.front().difference;
+  const QuantityStudy& q = r.backends.front().quantities.front();
+  const SequenceEstimate& e = q.estimate;
+  if (metric == "order") return reported_order(q);
+  if (metric == "observed_order") return e.order;
+  if (metric == "error") return q.error.empty() ? std::numeric_limits<double>::quiet_NaN() : q.error.back();
+  if (metric == "band") return e.band;
+  if (metric == "band_relative") return q.values.empty() ? std::numeric_limits<double>::quiet_NaN() : e.band / std::fabs(e.reference);
+  if (metric == "order_spread") return e.order_spread;
+  throw std::logic_error("gate metric '" + metric + "' has no ladder value");
+}
+
 /// The runs a gate reads, where it writes them (its folder `dir`).
 std::vector<RunRequest> gate_requests(const Gate& g, const std::string& dir) {
-  if (!g.ladder.empty())
-    return ladder_requests(g.scene, g.sets, {g.backend}, ladder_levels(load_scene(g.scene, g.sets), g.ladder), g.time, dir);
+  if (!g.ladder.empty()) {
+    const StudySpec s = gate_study(g);
+    return study_requests(s, check_study(s), dir);
+  }
   if (g.backend == "pair") return pair_requests(g.scene, g.sets, dir);
   return {{g.scene, g.backend, dir + "/run.h5", g.sets}};
 }
@@ -107,18 +149,27 @@ GateResult evaluate(const Gate& g, const std::string& dir, const RunPolicy& poli
   GateResult res;
   std::filesystem::create_directories(dir);
   if (!g.ladder.empty()) {
-    auto studies = run_ladders(g.scene, g.sets, {g.backend}, g.ladder, g.line, g.norm, g.time, dir, policy, &runs);
-    const LadderStudy& s = studies.front();
-    for (const RunOutcome& o : s.runs) res.seconds += o.wall_s;
-    if (!s.failure.empty()) {
-      res.message = s.failure;
-      return res;
+    const StudySpec spec = gate_study(g);
+    const StudyResult r = run_study(spec, dir, policy, &runs);
+    for (const BackendStudy& b : r.backends)
+      for (const RunOutcome& o : b.runs) res.seconds += o.wall_s;
+    for (const BackendStudy& b : r.backends) {
+      if (!b.failure.empty()) return res.message = b.failure, res;
+      if (!b.quantities.front().failure.empty()) return res.message = b.quantities.front().failure, res;
     }
-    res.value = g.metric == "order" ? s.orders.least_squares : s.orders.error.back();
-    std::string pairwise;
-    for (double p : s.orders.pairwise) pairwise += fmt::format("{}{:.3f}", pairwise.empty() ? "" : ", ", p);
-    res.message = fmt::format("{} errors {:.3e} .. {:.3e}, pairwise orders {}", g.norm, s.orders.error.front(),
-                              s.orders.error.back(), pairwise);
+    res.value = ladder_metric(g.metric, r);
+    std::string text;
+    for (const BackendStudy& b : r.backends) {
+      const QuantityStudy& q = b.quantities.front();
+      std::string triplets;
+      for (double p : q.estimate.triplet_orders) triplets += fmt::format("{}{:.3f}", triplets.empty() ? "" : ", ", p);
+      text += fmt::format("{}{}: {} against {}, order {:.3f}, triplet orders {}, {}, band {:.3e}", text.empty() ? "" : "; ",
+                          b.backend, q.quantity.text, spec.reference.text, reported_order(q), triplets,
+                          to_string(q.estimate.kind), q.estimate.band);
+      if (!q.error.empty()) text += fmt::format(", errors {:.3e} .. {:.3e}", q.error.front(), q.error.back());
+    }
+    if (!r.verdicts.empty()) text += "; verdict: " + r.verdicts.front().verdict + " (" + r.verdicts.front().why + ")";
+    res.message = text;
     return res;
   }
   if (g.backend == "pair") {

@@ -23,7 +23,11 @@ const std::vector<std::string>& pair_metrics() {
   return m;
 }
 const std::vector<std::string>& ladder_metrics() {
-  static const std::vector<std::string> m{"order", "error"};
+  static const std::vector<std::string> m{"order", "observed_order", "error", "band", "band_relative", "order_spread"};
+  return m;
+}
+const std::vector<std::string>& pair_ladder_metrics() {
+  static const std::vector<std::string> m{"agree", "verdict_band", "verdict_difference"};
   return m;
 }
 
@@ -108,8 +112,9 @@ std::vector<Gate> read_gate_file(const std::string& path) {
       if (!n->is_number()) fail(key, "must be a number");
       return *n->value<double>();
     };
-    static const std::set<std::string> known{"name", "scene", "backend", "set", "metric", "max",
-                                             "min", "ladder", "line", "norm", "time", "divide_by"};
+    static const std::set<std::string> known{"name",  "scene", "backend", "set",  "metric",    "max",
+                                             "min",   "ladder", "line",   "norm", "time",      "divide_by",
+                                             "refine", "dt",    "quantity", "reference", "order_range", "floor"};
     for (const auto& [k, v] : *t)
       if (!known.count(std::string(k.str()))) fail(std::string(k.str()), "unknown key");
     g.name = string("name", true);
@@ -135,23 +140,36 @@ std::vector<Gate> read_gate_file(const std::string& path) {
     if (!g.divide_by.empty() && g.divide_by == g.name) fail("divide_by", "a gate cannot divide by itself");
     if (const toml::node* l = t->get("ladder")) {
       const toml::array* a = l->as_array();
-      if (!a) fail("ladder", "must be an array of cell counts");
+      if (!a) fail("ladder", "must be an array of levels (cell counts, time steps or values)");
       for (const toml::node& e : *a) {
-        if (!e.is_integer()) fail("ladder", "must be an array of cell counts");
-        g.ladder.push_back(static_cast<int>(*e.value<int64_t>()));
+        if (!e.is_number()) fail("ladder", "must be an array of levels (cell counts, time steps or values)");
+        g.ladder.push_back(*e.value<double>());
       }
-      g.line = string("line", true);
+      if (t->get("refine")) g.refine = string("refine", false);
+      g.dt = number("dt").value_or(0.0);
+      g.line = string("line", false);
+      g.quantity = string("quantity", false);
+      if (g.line.empty() == g.quantity.empty()) fail("quantity", "a ladder gate gives one quantity, or a line (u on it)");
+      if (t->get("reference")) g.reference = string("reference", false);
       g.norm = t->get("norm") ? string("norm", false) : "l2";
       if (g.norm != "l1" && g.norm != "l2" && g.norm != "linf") fail("norm", "must be l1, l2 or linf");
       g.time = number("time").value_or(0.0);
+      g.floor = number("floor").value_or(0.0);
+      if (const toml::node* r = t->get("order_range")) {
+        const toml::array* ra = r->as_array();
+        if (!ra || ra->size() != 2 || !(*ra)[0].is_number() || !(*ra)[1].is_number() ||
+            !(*(*ra)[0].value<double>() < *(*ra)[1].value<double>()))
+          fail("order_range", "must be [MIN, MAX] with MIN < MAX");
+        g.order_range = {*(*ra)[0].value<double>(), *(*ra)[1].value<double>()};
+      }
     }
     std::vector<std::string> backends;
     for (const SolidBackend& b : solid_backends()) backends.push_back(b.name());
     backends.insert(backends.end(), {"none", "pair"});
     if (std::find(backends.begin(), backends.end(), g.backend) == backends.end())
       fail("backend", "'" + g.backend + "' is not one of " + joined(backends));
-    const auto& valid = !g.ladder.empty() ? ladder_metrics() : g.backend == "pair" ? pair_metrics() : run_metrics();
-    if (!g.ladder.empty() && g.backend == "pair") fail("backend", "a ladder runs one back-end, not a pair");
+    const auto& valid = !g.ladder.empty() ? (g.backend == "pair" ? pair_ladder_metrics() : ladder_metrics())
+                        : g.backend == "pair" ? pair_metrics() : run_metrics();
     if (std::find(valid.begin(), valid.end(), g.metric) == valid.end())
       fail("metric", "'" + g.metric + "' is not one of " + joined(valid) + " for this gate");
     g.scene = resolve_scene(g.scene, path);

@@ -24,11 +24,19 @@
 /// blew up only completed, blew_up, dt_over_stable and wall_s are measured; the other
 /// metrics fail the gate ("not evaluated") instead of reading the blow-up's values. Of a pair: interface_hausdorff_dx, interface_mean_dx (max over the common
 /// snapshots), velocity_linf (max over them of the domain L-inf of |u_sls - u_zfm|).
-/// Of a ladder (with `ladder = [16, 32, 64]`, `line = "x=0.5"`, optional `norm` (l2) and
-/// `time`): order (least squares, against the finest run), error (the finest
-/// non-reference level's).
+/// Of a ladder (convergence_study.hpp; `ladder = [16, 32, 64]`, `quantity = "u@x=0.5"` or
+/// `line = "x=0.5"` for u on it, optional `refine` (grid | time | both | a scene key), `dt`
+/// (both), `reference` (extrapolated | finest | exact:SPEC | file:PATH), `norm` (l2),
+/// `time`, `order_range = [0.5, 2.1]`, `floor`): order (study_tables.hpp's reported
+/// order), observed_order (from successive differences, Eca-Hoekstra with four levels or
+/// more), error (the finest level's against the reference), band (the finest level's
+/// absolute uncertainty), band_relative (band / |extrapolated value|, scalars),
+/// order_spread (of the triplet orders). A ladder with backend = "pair" runs the first two
+/// back-ends: agree (1 for "agree", 0 for "differ" or "not asymptotic"), verdict_band
+/// (the combined band), verdict_difference.
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace fsiv {
@@ -38,15 +46,17 @@ struct Gate {
   std::vector<std::string> sets;
   std::optional<double> max, min;  ///< at least one
   std::string divide_by;           ///< "" or the name of an earlier gate
-  std::vector<int> ladder;  ///< empty: not a ladder gate
-  std::string line, norm = "l2";
-  double time = 0;
+  std::vector<double> ladder;  ///< empty: not a ladder gate
+  std::string refine = "grid", line, quantity, reference = "extrapolated", norm = "l2";
+  double dt = 0, time = 0, floor = 0;
+  std::optional<std::pair<double, double>> order_range;
   long line_number = 0;
 };
 
 const std::vector<std::string>& run_metrics();
 const std::vector<std::string>& pair_metrics();
 const std::vector<std::string>& ladder_metrics();
+const std::vector<std::string>& pair_ladder_metrics();
 
 /// Reads and checks a gate file; scene paths come back resolved.
 std::vector<Gate> read_gate_file(const std::string& path);

@@ -1,65 +1,78 @@
 #include "ladder.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
-
-#include "run_file.hpp"
 
 namespace fsiv {
 
-std::vector<LadderLevel> ladder_levels(const Scene& base, const std::vector<int>& cells) {
-  if (cells.size() < 3) throw std::invalid_argument("a ladder needs three or more levels (two runs and a reference)");
+std::string LadderSpec::parameter_name() const {
+  if (refine == "grid") return "cells across y";
+  if (refine == "time") return "time step";
+  if (refine == "both") return "cells across y, dt with dy";
+  return refine;
+}
+
+std::vector<double> parse_ladder_values(const std::string& text, const std::string& option) {
+  std::vector<double> values;
+  std::stringstream in(text);
+  for (std::string c; std::getline(in, c, ',');) {
+    if (c.empty()) continue;
+    size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(c, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != c.size() || !std::isfinite(v))
+      throw std::invalid_argument(option + ": '" + c + "' is not a number; give the levels comma-separated, coarse "
+                                  "to fine, e.g. 51,101,201");
+    values.push_back(v);
+  }
+  return values;
+}
+
+std::vector<LadderLevel> ladder_levels(const Scene& base, const LadderSpec& spec) {
+  const std::vector<double>& v = spec.values;
+  if (v.size() < 3) throw std::invalid_argument("a ladder needs three or more levels");
+  const bool cells = spec.refine == "grid" || spec.refine == "both";
+  if (spec.refine == "both" && !(spec.dt > 0))
+    throw std::invalid_argument("a ladder refining both needs the coarsest level's time step (--dt, a gate's dt), > 0");
   std::vector<LadderLevel> levels;
-  for (size_t k = 0; k < cells.size(); ++k) {
-    if (cells[k] < 2 || (k > 0 && cells[k] <= cells[k - 1]))
-      throw std::invalid_argument("ladder levels must be increasing cell counts >= 2");
-    int ny = cells[k];
-    int nx = std::max(4, static_cast<int>(std::lround(static_cast<double>(ny) * base.grid.nx / base.grid.ny)));
-    double dy = (base.grid.y1() - base.grid.y0) / ny;
-    levels.push_back({ny, dy, {"grid.nx=" + std::to_string(nx), "grid.ny=" + std::to_string(ny)}});
+  for (size_t k = 0; k < v.size(); ++k) {
+    LadderLevel l;
+    l.value = v[k];
+    if (cells) {
+      if (v[k] != std::floor(v[k]) || v[k] < 2 || (k > 0 && v[k] <= v[k - 1]))
+        throw std::invalid_argument("ladder levels must be increasing cell counts >= 2");
+      const int ny = static_cast<int>(v[k]);
+      const int nx = std::max(4, static_cast<int>(std::lround(static_cast<double>(ny) * base.grid.nx / base.grid.ny)));
+      l.cells = ny;
+      l.h = (base.grid.y1() - base.grid.y0) / ny;
+      l.label = std::to_string(ny);
+      l.sets = {"grid.nx=" + std::to_string(nx), "grid.ny=" + std::to_string(ny)};
+      if (spec.refine == "both") l.sets.push_back(fmt::format("time.dt={:.17g}", spec.dt * v.front() / v[k]));
+    } else {
+      if (!(v[k] > 0) || (k > 0 && v[k] >= v[k - 1]))
+        throw std::invalid_argument("ladder values of " + spec.refine + " must be positive and decrease from coarse to fine");
+      l.h = v[k];
+      const std::string key = spec.refine == "time" ? "time.dt" : spec.refine;
+      l.label = spec.refine == "time" ? fmt::format("dt{:g}", v[k]) : fmt::format("{}={:g}", key, v[k]);
+      l.sets = {fmt::format("{}={:.17g}", key, v[k])};
+    }
+    levels.push_back(std::move(l));
   }
   return levels;
 }
 
-double LineError::get(const std::string& norm) const {
-  if (norm == "l1") return l1;
-  if (norm == "l2") return l2;
-  if (norm == "linf") return linf;
-  throw std::invalid_argument("unknown norm '" + norm + "'; valid: l1, l2, linf");
-}
-
-LineError line_error(const std::string& run, const std::string& reference, const std::string& line_text) {
-  GridLine line = parse_grid_line(line_text);
-  auto profile = [&](const std::string& path) {
-    RunFile r(path);
-    int k = r.snapshot_at(-1);
-    StoredField f = r.field(k, "u");
-    return sample_line(r.grid(), f.location, f.ni, f.nj, f.values, line);
-  };
-  auto coarse = profile(run), fine = profile(reference);
-  auto along = [&](const SamplePoint& p) { return line.axis == 'x' ? p.y : p.x; };
-  auto fine_at = [&](double s) {
-    auto it = std::lower_bound(fine.begin(), fine.end(), s, [&](const SamplePoint& p, double v) { return along(p) < v; });
-    if (it == fine.begin()) return fine.front().value;
-    if (it == fine.end()) return fine.back().value;
-    const SamplePoint &b = *it, &a = *(it - 1);
-    double w = (s - along(a)) / (along(b) - along(a));
-    return (1 - w) * a.value + w * b.value;
-  };
-  LineError e;
-  for (size_t k = 0; k < coarse.size(); ++k) {
-    double ds = coarse.size() > 1 ? std::fabs(along(coarse[std::min(k + 1, coarse.size() - 1)]) -
-                                              along(coarse[k == 0 ? 0 : k - 1])) /
-                                        (k == 0 || k + 1 == coarse.size() ? 1.0 : 2.0)
-                                  : 1.0;
-    double d = std::fabs(coarse[k].value - fine_at(along(coarse[k])));
-    e.l1 += d * ds;
-    e.l2 += d * d * ds;
-    e.linf = std::max(e.linf, d);
-  }
-  e.l2 = std::sqrt(e.l2);
-  return e;
+std::vector<LadderLevel> ladder_levels(const Scene& base, const std::vector<int>& cells) {
+  LadderSpec spec;
+  for (int c : cells) spec.values.push_back(c);
+  return ladder_levels(base, spec);
 }
 
 }  // namespace fsiv

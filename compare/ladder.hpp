@@ -1,37 +1,49 @@
 #pragma once
 /// \file ladder.hpp
-/// A grid ladder of one scene (fsiv converge, fsiv gate): the levels' overrides, and the
-/// error of each level's run against the finest one.
+/// The levels of a convergence study (fsiv converge, a gate's ladder): which scene key a
+/// level changes, and the spacing h its order is read against.
 ///
-/// A level is named by its cell count across y (the scene's aspect ratio is kept:
-/// nx = max(4, round(N nx0 / ny0)), 4 being the grid's minimum), so a ladder reads
-/// `16,32,64`. The error of a level is that
-/// of u along a grid line in the last snapshot (all runs end at the same time), against
-/// the finest level's u interpolated linearly along the line to the level's points:
-///   L1 = sum |e| ds,  L2 = sqrt(sum e^2 ds),  Linf = max |e|,
-/// with ds the spacing along the line. The finest level is the reference, so the table
-/// has one row fewer than the ladder.
+///   grid   the values are cell counts across y; the scene's aspect ratio is kept,
+///          nx = max(4, round(N nx0 / ny0)) (4 is the grid's minimum); h = dy.
+///          The time step follows the scene's own rule (time.cfl; a fixed time.dt or
+///          time.dt_max stays the same on every level).
+///   time   the values are time steps: time.dt = value on every level (fixed steps);
+///          h = dt.
+///   both   the values are cell counts; the grid as for `grid`, and time.dt scaled with
+///          dy from `dt` on the coarsest level (dt_k = dt (N_0 / N_k)); h = dy. Its order
+///          is the smaller of the space and time orders.
+///   KEY    any numeric scene key (e.g. interface.half_width): KEY = value; h = value.
+/// Values are given coarse to fine: cell counts increasing, the other values decreasing.
 #include <string>
 #include <vector>
 
-#include "metrics.hpp"
 #include "scene.hpp"
 
 namespace fsiv {
 
-struct LadderLevel {
-  int cells = 0;                  ///< across y
-  double h = 0;                   ///< the level's spacing in y (the laddered direction)
-  std::vector<std::string> sets;  ///< grid.nx=..., grid.ny=...
+struct LadderSpec {
+  std::string refine = "grid";  ///< grid | time | both | a scene key
+  std::vector<double> values;   ///< coarse to fine
+  double dt = 0;                ///< both: the coarsest level's time step
+  /// "cells across y", "time step", ... : what h is, for tables.
+  std::string parameter_name() const;
 };
-/// Throws std::invalid_argument for fewer than three levels or levels not increasing.
+
+struct LadderLevel {
+  std::string label;              ///< names the level's run files: "64", "dt0.0125", "interface.half_width=1.5"
+  int cells = 0;                  ///< across y (grid and both; 0 otherwise)
+  double value = 0;               ///< the ladder's value for this level
+  double h = 0;                   ///< the spacing the order is read against
+  std::vector<std::string> sets;  ///< the overrides that make the level
+};
+/// Throws std::invalid_argument for fewer than three levels, values not refining, a
+/// missing or non-positive `dt` for `both`, or a cell count below 2.
+std::vector<LadderLevel> ladder_levels(const Scene& base, const LadderSpec& spec);
+/// A grid ladder from cell counts (the older form of a gate's `ladder`).
 std::vector<LadderLevel> ladder_levels(const Scene& base, const std::vector<int>& cells);
 
-struct LineError {
-  double l1 = 0, l2 = 0, linf = 0;
-  double get(const std::string& norm) const;  ///< "l1", "l2" or "linf"
-};
-/// u along `line` in the last snapshot of `run` against that of `reference`.
-LineError line_error(const std::string& run, const std::string& reference, const std::string& line);
+/// Parses "16,32,64" (cells) or "0.02,0.01,0.005"; throws std::invalid_argument naming
+/// the entry that is not a number.
+std::vector<double> parse_ladder_values(const std::string& text, const std::string& option);
 
 }  // namespace fsiv

@@ -256,7 +256,7 @@ std::vector<RunRequest> ladder_requests(const std::string& scene, const std::vec
   std::vector<RunRequest> requests;
   for (const auto& backend : backends)
     for (const LadderLevel& l : levels) {
-      RunRequest r{scene, backend, dir + "/" + backend + "_" + std::to_string(l.cells) + ".h5", sets};
+      RunRequest r{scene, backend, dir + "/" + backend + "_" + l.label + ".h5", sets};
       r.sets.insert(r.sets.end(), l.sets.begin(), l.sets.end());
       if (time > 0) r.sets.push_back("time.end=" + std::to_string(time));
       r.sets.push_back("output.interval=0");
@@ -273,45 +273,6 @@ double estimated_work(const RunRequest& r) {
   } catch (const std::exception&) {  // the run reports it
     return 0.0;
   }
-}
-
-std::vector<LadderStudy> run_ladders(const std::string& scene, const std::vector<std::string>& sets,
-                                     const std::vector<std::string>& backends, const std::vector<int>& cells,
-                                     const std::string& line, const std::string& norm, double time,
-                                     const std::string& dir, const RunPolicy& policy, RunCache* cache) {
-  const std::vector<LadderLevel> levels = ladder_levels(load_scene(scene, sets), cells);
-  std::vector<RunRequest> requests = ladder_requests(scene, sets, backends, levels, time, dir);
-  const std::vector<RunOutcome> outcomes = cached_runs(requests, policy, cache);
-  std::vector<LadderStudy> studies;
-  for (size_t b = 0; b < backends.size(); ++b) {
-    LadderStudy s;
-    s.backend = backends[b];
-    s.levels = levels;
-    s.runs.assign(outcomes.begin() + static_cast<long>(b * levels.size()),
-                  outcomes.begin() + static_cast<long>((b + 1) * levels.size()));
-    for (size_t k = 0; k < levels.size(); ++k)
-      if (s.runs[k].exit_code != 0) {
-        s.failure = "the " + s.backend + " run at " + std::to_string(levels[k].cells) + " cells exited with " +
-                    std::to_string(s.runs[k].exit_code) + ": " + s.runs[k].log;
-        break;
-      }
-    if (s.failure.empty()) {
-      const std::string& finest = requests[(b + 1) * levels.size() - 1].out;
-      std::vector<double> h, e;
-      for (size_t k = 0; k + 1 < levels.size(); ++k) {
-        s.errors.push_back(line_error(requests[b * levels.size() + k].out, finest, line));
-        h.push_back(levels[k].h);
-        e.push_back(s.errors.back().get(norm));
-      }
-      try {
-        s.orders = observed_orders(h, e);
-      } catch (const std::invalid_argument& ex) {
-        s.failure = ex.what();
-      }
-    }
-    studies.push_back(std::move(s));
-  }
-  return studies;
 }
 
 }  // namespace fsiv

@@ -80,22 +80,4 @@ std::vector<RunRequest> pair_requests(const std::string& scene, const std::vecto
 /// does not load.
 double estimated_work(const RunRequest& request);
 
-/// One back-end's ladder: its runs' errors against its finest run, and the orders.
-struct LadderStudy {
-  std::string backend;
-  std::vector<LadderLevel> levels;
-  std::vector<RunOutcome> runs;    ///< one per level
-  std::vector<LineError> errors;   ///< one per level but the finest
-  OrderTable orders;               ///< in the chosen norm
-  std::string failure;             ///< why there is no table ("" if there is)
-};
-
-/// Runs `levels` of `scene` for each back-end into DIR/BACKEND_N.h5 (all levels end at the
-/// scene's time.end, or `time` if > 0) and measures u along `line` in norm `norm`. With a
-/// cache, a level already run (the same ladder in another norm) is read, not run again.
-std::vector<LadderStudy> run_ladders(const std::string& scene, const std::vector<std::string>& sets,
-                                     const std::vector<std::string>& backends, const std::vector<int>& cells,
-                                     const std::string& line, const std::string& norm, double time,
-                                     const std::string& dir, const RunPolicy& policy, RunCache* cache = nullptr);
-
 }  // namespace fsiv

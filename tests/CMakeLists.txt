@@ -18,14 +18,18 @@ target_compile_definitions(fsiv_test_support PUBLIC FSIV_SOURCE_DIR="${CMAKE_SOU
 add_dependencies(fsiv_test_support fsiv)
 
 # Catch cases tagged [long] become CTest tests labelled "long"; the others get the
-# labels given here.
+# labels given here. Only a file declared WITH_LONG is searched for [long] cases: a
+# search that finds none makes CatchAddTests print "contains no tests!".
 function(fsiv_test name)
+  cmake_parse_arguments(PARSE_ARGV 1 FSIV_TEST "WITH_LONG" "" "")
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE fsiv_test_support)
   catch_discover_tests(${name} TEST_SPEC "~[long]" TEST_PREFIX "${name}: "
-                       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} PROPERTIES LABELS "${ARGN}")
-  catch_discover_tests(${name} TEST_SPEC "[long]" TEST_PREFIX "${name}: "
-                       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} PROPERTIES LABELS "long")
+                       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} PROPERTIES LABELS "${FSIV_TEST_UNPARSED_ARGUMENTS}")
+  if(FSIV_TEST_WITH_LONG)
+    catch_discover_tests(${name} TEST_SPEC "[long]" TEST_PREFIX "${name}: "
+                         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} PROPERTIES LABELS "long")
+  endif()
 endfunction()
 
 fsiv_test(test_operators unit)
@@ -37,16 +41,17 @@ fsiv_test(test_hydrostatic unit)
 fsiv_test(test_level_set level_set)
 fsiv_test(test_surface_tension surface_tension)
 fsiv_test(test_capillary_oscillation surface_tension)
-fsiv_test(test_sls sls)
-fsiv_test(test_zfm zfm)
+fsiv_test(test_sls sls WITH_LONG)
+fsiv_test(test_zfm zfm WITH_LONG)
 fsiv_test(test_force_spreading zfm)
 fsiv_test(test_metrics unit)
+fsiv_test(test_discretization_error unit)
 fsiv_test(test_energy energy)
-fsiv_test(test_stability stability)
+fsiv_test(test_stability stability WITH_LONG)
 fsiv_test(test_steady_shear coupling)
 fsiv_test(test_threads unit)
 fsiv_test(test_bad_input unit)
-fsiv_test(test_compare compare)
+fsiv_test(test_compare compare WITH_LONG)
 fsiv_test(test_stop unit)
 fsiv_test(test_fuzz unit)
 fsiv_test(test_restart unit)

@@ -200,7 +200,8 @@ TEST_CASE("Bad input: every row exits with its code, names what is wrong and lea
       {"a gate whose min is above its max", {"gate", gate_bounds, "--out", "DIR/gates"}, exit_bad_input,
        R"(gate\.min: is above max)"},
       {"a gate with no bound", {"gate", gate_unbounded, "--out", "DIR/gates"}, exit_bad_input, R"(give a bound: max, min or both)"},
-      {"a ladder gate with no line", {"gate", gate_ladder, "--out", "DIR/gates"}, exit_bad_input, R"(gate\.line: is required)"},
+      {"a ladder gate with no line", {"gate", gate_ladder, "--out", "DIR/gates"}, exit_bad_input,
+       R"(gate\.quantity: a ladder gate gives one quantity, or a line)"},
       {"a gate whose scene does not exist", {"gate", gate_noscene, "--out", "DIR/gates"}, exit_bad_input,
        R"(gate\.scene: no such file: .*no_such_scene\.toml)"},
       // Run files given to compare and sample.
@@ -221,7 +222,7 @@ TEST_CASE("Bad input: every row exits with its code, names what is wrong and lea
       {"sample a file that does not exist", {"sample", "DIR/none.h5", "--line", "x=0.5"}, exit_bad_input, R"(File does not exist)"},
       // Studies: refused before any run starts.
       {"converge --ladder 16,abc,64", {"converge", vortex, "--ladder", "16,abc,64", "--line", "y=0.5", "--out", "DIR/cv"},
-       exit_bad_input, R"(--ladder: 'abc' is not a cell count)"},
+       exit_bad_input, R"(--ladder: 'abc' is not a number)"},
       {"converge --backends sls,foo", {"converge", vortex, "--ladder", "16,32,64", "--line", "y=0.5", "--backends", "sls,foo",
                                        "--out", "DIR/cv"},
        exit_bad_input, R"(--backends: 'foo' is not a solid back-end; built: none, sls, zfm)"},

@@ -1,13 +1,14 @@
 // Capillary oscillations of a viscous drop, mode n = 2, density ratio 1000: the period and
-// the decay rate against the linear normal mode (capillary_theory.hpp), axisymmetric (a
+// the decay rate against the linear normal mode (compare/capillary_mode.hpp), axisymmetric (a
 // sphere) and planar (a column), at 12.5, 25 and 50 cells across the diameter.
 #include <Eigen/Dense>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
-#include "capillary_theory.hpp"
+#include "capillary_mode.hpp"
 #include "catch.hpp"
+#include "damped_oscillation.hpp"
 #include "fluid_model.hpp"
 #include "test_support.hpp"
 
@@ -46,59 +47,6 @@ double mode_2_amplitude(const Simulation& sim) {
   return normal.ldlt().solve(rhs)(1);
 }
 
-/// a(t) = c + exp(-gamma t) (C cos omega t + S sin omega t), least squares: Gauss-Newton
-/// with step halving, from omega by the zero crossings of a - mean(a), gamma = decay0 and
-/// the linear coefficients fitted to those.
-struct DampedFit {
-  double omega, decay, offset;
-};
-DampedFit fit_damped_cosine(const std::vector<double>& t, const std::vector<double>& a, double decay0) {
-  using Vec5 = Eigen::Matrix<double, 5, 1>;
-  double mean = 0;
-  for (double v : a) mean += v / static_cast<double>(a.size());
-  std::vector<double> crossings;
-  for (size_t k = 1; k < a.size(); ++k)
-    if ((a[k - 1] - mean) * (a[k] - mean) < 0)
-      crossings.push_back(t[k - 1] + (t[k] - t[k - 1]) * (a[k - 1] - mean) / (a[k - 1] - a[k]));
-  if (crossings.size() < 3) throw std::runtime_error("fewer than 3 zero crossings: no oscillation to fit");
-  const double omega0 = M_PI * static_cast<double>(crossings.size() - 1) / (crossings.back() - crossings.front());
-  auto residual = [&](const Vec5& p, Eigen::Matrix<double, Eigen::Dynamic, 5>* jac) {
-    Eigen::VectorXd r(static_cast<Eigen::Index>(t.size()));
-    for (size_t k = 0; k < t.size(); ++k) {
-      double e = std::exp(-p(3) * t[k]), c = std::cos(p(4) * t[k]), s = std::sin(p(4) * t[k]);
-      double osc = e * (p(1) * c + p(2) * s);
-      r(static_cast<Eigen::Index>(k)) = a[k] - p(0) - osc;
-      if (jac) jac->row(static_cast<Eigen::Index>(k)) << 1.0, e * c, e * s, -t[k] * osc, t[k] * e * (-p(1) * s + p(2) * c);
-    }
-    return r;
-  };
-  Eigen::Matrix<double, Eigen::Dynamic, 5> jac(static_cast<Eigen::Index>(t.size()), 5);
-  Vec5 p;
-  p << 0.0, 0.0, 0.0, decay0, omega0;
-  residual(p, &jac);
-  Eigen::VectorXd y = Eigen::Map<const Eigen::VectorXd>(a.data(), static_cast<Eigen::Index>(a.size()));
-  p.head<3>() = jac.leftCols<3>().colPivHouseholderQr().solve(y);
-  double norm = residual(p, &jac).squaredNorm();
-  for (int it = 0; it < 100; ++it) {
-    Eigen::VectorXd r = residual(p, &jac);
-    Vec5 dp = jac.colPivHouseholderQr().solve(r);
-    double step = 1.0;
-    Vec5 q = p + dp;
-    double next = residual(q, nullptr).squaredNorm();
-    while (next > norm && step > 1e-6) {
-      step *= 0.5;
-      q = p + step * dp;
-      next = residual(q, nullptr).squaredNorm();
-    }
-    if (next > norm) break;
-    p = q;
-    bool done = norm - next <= 1e-14 * norm;
-    norm = next;
-    if (done) break;
-  }
-  return {p(4), p(3), p(0)};
-}
-
 struct Oscillation {
   double omega, decay, omega_exact, decay_exact;
   double period_error() const { return omega_exact / omega - 1; }
@@ -113,7 +61,7 @@ Oscillation oscillation(const std::string& name, double across, const std::vecto
   sets.insert(sets.end(), extra.begin(), extra.end());
   Simulation sim(test::scene(name, sets), nullptr);
   const Scene& sc = sim.scene();
-  test::DropMode mode;
+  DropMode mode;
   mode.sphere = sim.grid().axisymmetric();
   mode.rho_in = sc.fluids[1].density;
   mode.rho_out = sc.fluids[0].density;
@@ -170,7 +118,7 @@ TEST_CASE("Normal-mode theory: the exact roots tend to Lamb's as the viscosity v
   for (bool sphere : {true, false}) {
     std::vector<double> off;
     for (double mu : {1e-4, 1e-3, 1e-2}) {
-      test::DropMode m;
+      DropMode m;
       m.sphere = sphere;
       m.mu = mu;
       std::complex<double> s = m.rate();

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <iterator>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -170,22 +171,34 @@ size_t only_failure(int rc, const std::string& xml, const std::string& name) {
 
 }  // namespace
 
-TEST_CASE("fsiv converge on the Couette sandwich: order >= 0.9 for both back-ends", "[compare]") {
+TEST_CASE("fsiv converge on the Couette sandwich against its exact solution, and the finest run as reference reads high",
+          "[compare]") {
   use_built_fsiv();
   std::string dir = test::scratch_dir("converge_couette");
-  std::ostringstream out;
-  auto* old = std::cout.rdbuf(out.rdbuf());
-  int rc = cli_main({"converge", test::scene_path("couette_elastic_layer"), "--ladder", "24,48,96", "--line", "x=0.0625",
-                     "--out", dir, "--no-report", "--json"});
-  std::cout.rdbuf(old);
-  REQUIRE(rc == exit_ok);
-  auto j = nlohmann::json::parse(out.str());
-  for (const char* backend : {"sls", "zfm"}) {
-    double order = j["ladders"][backend]["orders"]["least_squares"];
-    std::printf("fsiv converge, Couette 24/48/96, %s: L2 order %.3f against the 96-cell run\n", backend, order);
-    CHECK(order >= 0.9);
-    CHECK(order <= 3.0);
-  }
+  auto orders = [&](const std::string& reference) {
+    std::ostringstream out;
+    auto* old = std::cout.rdbuf(out.rdbuf());
+    int rc = cli_main({"converge", test::scene_path("couette_elastic_layer"), "--ladder", "24,48,96", "--line",
+                       "x=0.0625", "--reference", reference, "--out", dir, "--no-report", "--json"});
+    std::cout.rdbuf(old);
+    REQUIRE(rc == exit_ok);
+    auto j = nlohmann::json::parse(out.str());
+    std::map<std::string, double> p;
+    for (const char* backend : {"sls", "zfm"}) p[backend] = j["ladders"][backend]["orders"]["least_squares"];
+    return p;
+  };
+  auto exact = orders("exact:couette_sandwich"), finest = orders("finest");
+  for (const char* backend : {"sls", "zfm"})
+    std::printf("fsiv converge, Couette 24/48/96, %s: L2 order %.3f against the exact solution, %.3f against the "
+                "96-cell run\n", backend, exact[backend], finest[backend]);
+  // Measured 0.746 (SLS) and 1.257 (ZFM) against the exact periodic state.
+  CHECK(exact["sls"] > 0.6);
+  CHECK(exact["sls"] < 0.9);
+  CHECK(exact["zfm"] > 1.1);
+  CHECK(exact["zfm"] < 1.45);
+  // The finest level as the truth biases the order upward (0.907 and 2.145 here).
+  CHECK(finest["sls"] > exact["sls"] + 0.1);
+  CHECK(finest["zfm"] > exact["zfm"] + 0.5);
   CHECK(cli_main({"converge", test::scene_path("couette_elastic_layer"), "--ladder", "24,12,96", "--line", "x=0.0625",
                   "--out", dir}) == exit_bad_input);
 }
@@ -287,7 +300,8 @@ TEST_CASE("fsiv converge again into the same folder runs only what is missing or
   const std::string dir = test::scratch_dir("converge_reuse");
   auto converge = [&](std::vector<std::string> extra) {
     std::vector<std::string> args{"converge", test::scene_path("couette_elastic_layer"), "--ladder", "12,24,48", "--line",
-                                  "x=0.0625", "--backends", "sls", "--out", dir, "--no-report", "--json", "--time", "0.5"};
+                                  "x=0.0625", "--backends", "sls", "--reference", "finest", "--out", dir, "--no-report",
+                                  "--json", "--time", "0.5"};
     args.insert(args.end(), extra.begin(), extra.end());
     std::ostringstream out;
     auto* old = std::cout.rdbuf(out.rdbuf());

@@ -16,7 +16,7 @@
 
 #include "catch.hpp"
 #include "cli.hpp"
-#include "couette_exact.hpp"
+#include "couette_sandwich.hpp"
 #include "fluid_model.hpp"
 #include "run_driver.hpp"
 #include "run_file.hpp"
@@ -147,7 +147,7 @@ double thin_layer_error(const std::string& backend, int cells, int thick) {
   Scene sc = test::scene("couette_elastic_layer", {"grid.ny=" + std::to_string(cells), "grid.nx=4", "solid.backend=" + backend,
                                                    "solid.bodies.0.region.point=[0.0, " + test::num(Ls) + "]"});
   Simulation sim(sc, make_solid(sc));
-  test::CouetteSandwich exact, fluid;
+  CouetteSandwich exact, fluid;
   exact.Ls = fluid.Ls = Ls;
   exact.Lf = fluid.Lf = 1.0 - Ls;
   fluid.G = 0.0;

@@ -18,7 +18,7 @@
 
 #include "catch.hpp"
 #include "cli.hpp"
-#include "couette_exact.hpp"
+#include "couette_sandwich.hpp"
 #include "solid_factory.hpp"
 
 extern char** environ;

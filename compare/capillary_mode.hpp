@@ -1,5 +1,5 @@
 #pragma once
-/// \file capillary_theory.hpp
+/// \file capillary_mode.hpp
 /// Linear normal modes of a viscous drop in a passive surrounding: the complex rate s
 /// (the shape goes as exp(s t), s = -gamma + i omega) of mode n, for a sphere
 /// (axisymmetric) and for a circular column (planar).
@@ -31,7 +31,7 @@
 #include <complex>
 #include <stdexcept>
 
-namespace fsiv::test {
+namespace fsiv {
 
 struct DropMode {
   double rho_in = 1.0, rho_out = 0.0, mu = 0.0, sigma = 1.0, radius = 0.5;
@@ -60,7 +60,7 @@ struct DropMode {
       s0 = s1, f0 = f1, s1 = s2, f1 = determinant(s1);
       if (std::abs(s1 - s0) < 1e-13 * std::abs(s1)) return s1;
     }
-    throw std::runtime_error("capillary_theory: the normal-mode root did not converge");
+    throw std::runtime_error("capillary_mode: the normal-mode root did not converge");
   }
 
  private:
@@ -84,7 +84,7 @@ struct DropMode {
     const double R = radius, nu = mu / rho_in, m = n;
     C k = std::sqrt(s / nu), z = k * R, g;  // g = z f'(z) / f(z)
     if (std::abs(z) > 300)
-      throw std::runtime_error("capillary_theory: |k R| > 300, the series loses its digits; Lamb's limits hold there");
+      throw std::runtime_error("capillary_mode: |k R| > 300, the series loses its digits; Lamb's limits hold there");
     bessel_ratios(z, g);
     const double curv = sphere ? (m - 1) * (m + 2) : (m * m - 1);
     const double l = sphere ? m * (m + 1) : m;  // u_r of the vortical part: l f / r
@@ -106,4 +106,4 @@ struct DropMode {
   }
 };
 
-}  // namespace fsiv::test
+}  // namespace fsiv

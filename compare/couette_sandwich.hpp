@@ -1,11 +1,11 @@
 #pragma once
-/// \file couette_exact.hpp
+/// \file couette_sandwich.hpp
 /// The periodic state of the Couette sandwich (Sugiyama et al. 2011, first test), as the
 /// SLS issue states it: series with K terms (converging like 1/K).
 #include <cmath>
 #include <complex>
 
-namespace fsiv::test {
+namespace fsiv {
 
 struct CouetteSandwich {
   double V = 1.0, omega = M_PI, Ls = 0.5, Lf = 0.5, rho = 1.0, mu_f = 1.0, G = 5.0, eta_s = 1.0;
@@ -53,4 +53,4 @@ struct CouetteSandwich {
   }
 };
 
-}  // namespace fsiv::test
+}  // namespace fsiv
