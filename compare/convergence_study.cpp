@@ -106,12 +106,16 @@ QuantityStudy measure_quantity(const StudySpec& spec, const QuantitySpec& qs, co
           e = std::fabs(q.values[k] - q.estimate.reference);
           break;
         case ReferenceSpec::Kind::exact: {
+          // Fields and points read the named solution's component; other scalars need an expression.
+          const bool has_field = qs.profile() || qs.kind == QuantitySpec::Kind::point;
           const auto& names = named_exact_solutions();
-          if (!qs.profile() && std::find(names.begin(), names.end(), ref.detail) != names.end())
+          if (!has_field && std::find(names.begin(), names.end(), ref.detail) != names.end())
             throw std::invalid_argument("exact:" + ref.detail + " gives fields; a scalar's exact value is an expression "
                                         "(for example exact:0.0113 or exact:exp(-t))");
-          const ExactField exact = exact_solution(ref.detail, qs.profile() ? qs.field : "u", scenes[k]);
-          e = qs.profile() ? norm_of(profile_error(m[k], exact), norm) : std::fabs(q.values[k] - exact(0, 0, m[k].t));
+          const ExactField exact = exact_solution(ref.detail, has_field ? qs.field : "u", scenes[k]);
+          if (qs.profile()) e = norm_of(profile_error(m[k], exact), norm);
+          else if (qs.kind == QuantitySpec::Kind::point) e = std::fabs(q.values[k] - exact(qs.x, qs.y, m[k].t));
+          else e = std::fabs(q.values[k] - exact(0, 0, m[k].t));
           break;
         }
         case ReferenceSpec::Kind::file:
@@ -167,10 +171,9 @@ std::vector<LadderLevel> check_study(const StudySpec& spec) {
   }
   if (spec.quantities.empty()) throw std::invalid_argument("a study needs a quantity (--quantity or --line)");
   if (spec.reference.kind == ReferenceSpec::Kind::exact) {
-    for (const QuantitySpec& q : spec.quantities)  // an expression that does not parse is refused now
-      if (std::find(named_exact_solutions().begin(), named_exact_solutions().end(), spec.reference.detail) ==
-          named_exact_solutions().end())
-        exact_solution(spec.reference.detail, q.profile() ? q.field : "u", "");
+    const auto& names = named_exact_solutions();  // an expression that does not parse is refused now
+    if (std::find(names.begin(), names.end(), spec.reference.detail) == names.end())
+      exact_solution(spec.reference.detail, "u", "");
   }
   if (spec.reference.kind == ReferenceSpec::Kind::file) {
     read_reference_csv(spec.reference.detail);

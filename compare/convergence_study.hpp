@@ -13,7 +13,9 @@
 ///   finest         the finest level (the error of each other level against it). Biased:
 ///                  a first-order method reads 1.58 on a ratio-2 ladder. For comparison.
 ///   exact:SPEC     a named exact solution or an expression of x, y, t
-///                  (exact_solutions.hpp); a scalar's expression is read at x = y = 0.
+///                  (exact_solutions.hpp), at the level's time: for profiles at their
+///                  points, for FIELD@(X,Y) at the point; other scalars take an
+///                  expression (read at x = y = 0).
 ///   file:PATH      "coordinate,value" rows along a profile's line (reference_profile.hpp).
 ///
 /// Diagnostics per quantity: monotone, oscillatory or divergent (each overlapping triplet

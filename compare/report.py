@@ -164,28 +164,55 @@ def gap_plot(runs, times, out):
 
 
 def converge_plots(conv, out_h, out_cost):
-    fig, ax = plt.subplots(figsize=(5, 4))
-    fig2, ax2 = plt.subplots(figsize=(5, 4))
-    for backend, ladder in conv["ladders"].items():
-        h = np.array([r["h"] for r in ladder["runs"] if r.get("error") is not None])
-        e = np.array([r["error"] for r in ladder["runs"] if r.get("error") is not None])
-        w = np.array([r["wall_s"] for r in ladder["runs"] if r.get("error") is not None])
-        if len(h) == 0:
-            continue
-        ax.loglog(h, e, "o-", color=COLOURS.get(backend), label=backend)
-        ax2.loglog(w, e, "o-", color=COLOURS.get(backend), label=backend)
-        for p, style in ((1, ":"), (2, "--")):
-            ax.loglog(h, e[0] * (h / h[0]) ** p, style, color="gray", lw=0.8)
-    ax.set_xlabel("grid spacing h")
-    ax.set_ylabel(conv.get("metric", "error"))
-    ax.set_title("error against h (dotted: order 1, dashed: order 2)", fontsize=9)
-    ax2.set_xlabel("run time [s]")
-    ax2.set_ylabel(conv.get("metric", "error"))
-    ax2.set_title("error against run time", fontsize=9)
-    for a in (ax, ax2):
-        a.grid(alpha=0.3, which="both")
-        if a.get_legend_handles_labels()[0]:
-            a.legend()
+    """Per quantity, the error against h (or, with an extrapolated reference for a profile,
+    the norms of successive differences) with its fitted line and the finest level's band,
+    and the error against run time."""
+    names = []
+    for ladder in conv["ladders"].values():
+        for q in ladder.get("quantities", []):
+            if q["quantity"] not in names:
+                names.append(q["quantity"])
+    n = max(1, len(names))
+    fig, axes = plt.subplots(1, n, figsize=(4.5 * n, 4), squeeze=False)
+    fig2, axes2 = plt.subplots(1, n, figsize=(4.5 * n, 4), squeeze=False)
+    for col, name in enumerate(names):
+        ax, ax2 = axes[0][col], axes2[0][col]
+        for backend, ladder in conv["ladders"].items():
+            q = next((q for q in ladder.get("quantities", []) if q["quantity"] == name), None)
+            if q is None or q.get("failure"):
+                continue
+            runs = ladder["runs"]
+            h_all = np.array([r["h"] for r in runs])
+            wall = np.array([r["wall_s"] for r in runs])
+            if q.get("error") and all(e is not None and e > 0 for e in q["error"]):
+                h = np.array(q["error_h"])
+                e = np.array(q["error"])
+                w = np.array([wall[list(h_all).index(x)] for x in h])
+                label = "%s (error)" % backend
+            elif q.get("differences") and all(d is not None and abs(d) > 0 for d in q["differences"]):
+                h = h_all[:-1]
+                e = np.abs(np.array(q["differences"]))
+                w = wall[:-1]
+                label = "%s (successive differences)" % backend
+            else:
+                continue
+            colour = COLOURS.get(backend)
+            ax.loglog(h, e, "o-", color=colour, label=label)
+            ax2.loglog(w, e, "o-", color=colour, label=backend)
+            p = q.get("order")
+            if p is not None and np.isfinite(p) and len(h) >= 2:
+                ax.loglog(h, e[-1] * (h / h[-1]) ** p, ":", color=colour, lw=0.8)
+            band = q.get("band")
+            if band is not None and band > 0:
+                ax.errorbar([h_all[-1]], [band], fmt="s", color=colour, ms=4, capsize=3)
+        ax.set_xlabel("h (%s)" % conv.get("refine", "grid"))
+        ax.set_title("%s\nagainst %s; squares: band U of the finest" % (name, conv.get("reference", "")), fontsize=8)
+        ax2.set_xlabel("run time [s]")
+        ax2.set_title(name, fontsize=8)
+        for a in (ax, ax2):
+            a.grid(alpha=0.3, which="both")
+            if a.get_legend_handles_labels()[0]:
+                a.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(out_h, dpi=110)
     fig2.tight_layout()
@@ -258,8 +285,8 @@ def main(folder, chosen):
         with open(conv_path) as fh:
             conv = json.load(fh)
         converge_plots(conv, os.path.join(folder, "error_h.png"), os.path.join(folder, "error_cost.png"))
-        parts.append("<h2>Convergence: %s</h2><pre>%s</pre><img src='error_h.png' alt='error against the grid "
-                     "spacing'> <img src='error_cost.png' alt='error against the run time'>"
+        parts.append("<h2>Convergence: %s</h2><pre>%s</pre><img src='error_h.png' alt='error against the ladder&#39;s "
+                     "spacing, per quantity'> <img src='error_cost.png' alt='error against the run time, per quantity'>"
                      % (html.escape(conv.get("metric", "")), html.escape(conv.get("table", ""))))
     parts.append("</body></html>")
     with open(os.path.join(folder, "report.html"), "w") as fh:
