@@ -4,7 +4,8 @@ add_library(fsiv_solids solid_factory.cpp)
 target_include_directories(fsiv_solids PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/fsiv>)
 target_link_libraries(fsiv_solids PUBLIC fsiv_common fsiv_sls fsiv_zfm)
-add_library(fsiv_metrics damped_oscillation.cpp discretization_error.cpp exact_solutions.cpp gate_file.cpp ladder.cpp metrics.cpp
+add_library(fsiv_metrics damped_oscillation.cpp discretization_error.cpp exact_solutions.cpp gate_file.cpp ladder.cpp
+  material_point.cpp metrics.cpp
   run_comparison.cpp study_quantity.cpp)
 target_include_directories(fsiv_metrics PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/fsiv>)

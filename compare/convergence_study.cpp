@@ -107,14 +107,16 @@ QuantityStudy measure_quantity(const StudySpec& spec, const QuantitySpec& qs, co
           break;
         case ReferenceSpec::Kind::exact: {
           // Fields and points read the named solution's component; other scalars need an expression.
-          const bool has_field = qs.profile() || qs.kind == QuantitySpec::Kind::point;
+          const bool at_point = qs.kind == QuantitySpec::Kind::point || qs.kind == QuantitySpec::Kind::material;
+          const bool has_field = qs.profile() || at_point;
           const auto& names = named_exact_solutions();
           if (!has_field && std::find(names.begin(), names.end(), ref.detail) != names.end())
             throw std::invalid_argument("exact:" + ref.detail + " gives fields; a scalar's exact value is an expression "
                                         "(for example exact:0.0113 or exact:exp(-t))");
-          const ExactField exact = exact_solution(ref.detail, has_field ? qs.field : "u", scenes[k]);
+          const std::string field = qs.kind == QuantitySpec::Kind::material ? "material_" + qs.field : qs.field;
+          const ExactField exact = exact_solution(ref.detail, has_field ? field : "u", scenes[k]);
           if (qs.profile()) e = norm_of(profile_error(m[k], exact), norm);
-          else if (qs.kind == QuantitySpec::Kind::point) e = std::fabs(q.values[k] - exact(qs.x, qs.y, m[k].t));
+          else if (at_point) e = std::fabs(q.values[k] - exact(qs.x, qs.y, m[k].t));
           else e = std::fabs(q.values[k] - exact(0, 0, m[k].t));
           break;
         }

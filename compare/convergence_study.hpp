@@ -14,8 +14,9 @@
 ///                  a first-order method reads 1.58 on a ratio-2 ladder. For comparison.
 ///   exact:SPEC     a named exact solution or an expression of x, y, t
 ///                  (exact_solutions.hpp), at the level's time: for profiles at their
-///                  points, for FIELD@(X,Y) at the point; other scalars take an
-///                  expression (read at x = y = 0).
+///                  points, for FIELD@(X,Y) at the point, for material_x@(X0,Y0) at
+///                  the rest position; other scalars take an expression (read at
+///                  x = y = 0).
 ///   file:PATH      "coordinate,value" rows along a profile's line (reference_profile.hpp).
 ///
 /// Diagnostics per quantity: monotone, oscillatory or divergent (each overlapping triplet

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <memory>
 #include <stdexcept>
+#include <fmt/format.h>
 #include <toml++/toml.h>
 
 #include "couette_sandwich.hpp"
@@ -18,6 +19,14 @@ double number_at(const toml::table& t, const std::string& path, const std::strin
   return *v;
 }
 
+toml::table parse_scene(const std::string& scene_toml) {
+  try {
+    return toml::parse(scene_toml);
+  } catch (const toml::parse_error& e) {
+    throw std::invalid_argument("the run's scene does not parse: " + std::string(e.description()));
+  }
+}
+
 void only_fields(const std::string& solution, const std::string& field, std::initializer_list<const char*> fields) {
   for (const char* f : fields)
     if (field == f) return;
@@ -29,18 +38,14 @@ void only_fields(const std::string& solution, const std::string& field, std::ini
 }  // namespace
 
 const std::vector<std::string>& named_exact_solutions() {
-  static const std::vector<std::string> names{"couette_sandwich", "taylor_green", "axisym_manufactured"};
+  static const std::vector<std::string> names{"couette_sandwich", "taylor_green", "axisym_manufactured",
+                                               "disk_twist"};
   return names;
 }
 
 ExactField exact_solution(const std::string& spec, const std::string& field, const std::string& scene_toml) {
   if (spec == "couette_sandwich" || spec == "taylor_green") {
-    toml::table scene;
-    try {
-      scene = toml::parse(scene_toml);
-    } catch (const toml::parse_error& e) {
-      throw std::invalid_argument("the run's scene does not parse: " + std::string(e.description()));
-    }
+    const toml::table scene = parse_scene(scene_toml);
     const double rho = number_at(scene, "fluids[0].density", spec), mu = number_at(scene, "fluids[0].viscosity", spec);
     if (spec == "taylor_green") {
       only_fields(spec, field, {"u", "v", "p"});
@@ -71,6 +76,36 @@ ExactField exact_solution(const std::string& spec, const std::string& field, con
     if (field == "v")
       return [](double r, double z, double t) { return (2 - 4 * r * r) * std::exp(-t) * std::pow(std::sin(M_PI * z), 2); };
     return [](double, double, double) { return 0.0; };
+  }
+  if (spec == "disk_twist") {
+    // p: a back-end's isotropic stress part moves into it.
+    only_fields(spec, field, {"u", "v", "material_x", "material_y"});
+    const toml::table scene = parse_scene(scene_toml);
+    const std::pair<const char*, double> derived_for[] = {
+        {"fluids[0].density", 1.0}, {"fluids[0].viscosity", 0.01}, {"solid.bodies[0].shear_modulus", 1.0}};
+    for (const auto& [key, value] : derived_for)
+      if (std::fabs(number_at(scene, key, spec) - value) > 1e-12 * value)
+        throw std::invalid_argument(fmt::format("the exact solution 'disk_twist' holds for its scene's forcing, derived "
+                                                "with {} = {} (the run has {})", key, value,
+                                                number_at(scene, key, spec)));
+    // theta_t = A omega sin(omega t) q^3, q = 1 - r^2 / R^2 inside the disk, 0 outside.
+    constexpr double a = 0.1, omega = 2 * M_PI, radius = 0.3, cx = 0.5, cy = 0.5;
+    const auto turn_rate = [=](double x, double y, double t) {
+      const double q = 1 - ((x - cx) * (x - cx) + (y - cy) * (y - cy)) / (radius * radius);
+      return q > 0 ? a * omega * std::sin(omega * t) * q * q * q : 0.0;
+    };
+    if (field == "material_x" || field == "material_y") {
+      // The rest position (X0, Y0) turned by theta(|X0 - c|, t) about the centre.
+      const bool along_x = field == "material_x";
+      return [=](double x0, double y0, double t) {
+        const double q = 1 - ((x0 - cx) * (x0 - cx) + (y0 - cy) * (y0 - cy)) / (radius * radius);
+        const double theta = q > 0 ? a * (1 - std::cos(omega * t)) * q * q * q : 0.0;
+        const double c = std::cos(theta), s = std::sin(theta);
+        return along_x ? cx + c * (x0 - cx) - s * (y0 - cy) : cy + s * (x0 - cx) + c * (y0 - cy);
+      };
+    }
+    if (field == "u") return [=](double x, double y, double t) { return -turn_rate(x, y, t) * (y - cy); };
+    return [=](double x, double y, double t) { return turn_rate(x, y, t) * (x - cx); };
   }
   auto e = std::make_shared<Expression>(spec);
   return [e](double x, double y, double t) { return (*e)(x, y, t); };

@@ -14,6 +14,13 @@
 ///                        (Taylor & Green 1937).
 ///   axisym_manufactured  u_r = -2 pi r (1 - r^2) e^{-t} sin(pi z) cos(pi z),
 ///                        u_z = (2 - 4 r^2) e^{-t} sin^2(pi z), p = 0 (its scene's forcing).
+///   disk_twist           a neo-Hookean disk (R = 0.3 about (0.5, 0.5)) twisted by its
+///                        scene's forcing: the material at radius r turns by
+///                        theta = A (1 - cos(omega t)) q^3, q = 1 - r^2 / R^2, A = 0.1,
+///                        omega = 2 pi, so u = r theta_t e_theta inside, 0 outside
+///                        (data/scenes/disk_twist.toml, tests/mms/disk_twist.py): u, v,
+///                        and material_x, material_y (the rest position (x, y) turned by
+///                        theta about the centre).
 #include <functional>
 #include <string>
 #include <vector>
@@ -25,7 +32,7 @@ using ExactField = std::function<double(double x, double y, double t)>;
 /// The names above.
 const std::vector<std::string>& named_exact_solutions();
 
-/// Component `field` ("u", "v", "p") of the named solution `spec` with the parameters of
+/// Component `field` ("u", "v", "p"; "material_x", "material_y" of a rest position) of the named solution `spec` with the parameters of
 /// `scene_toml`, or `spec` as an expression. Throws std::invalid_argument naming what is
 /// wrong (an unknown name is read as an expression; muparser's message says why not).
 ExactField exact_solution(const std::string& spec, const std::string& field, const std::string& scene_toml);

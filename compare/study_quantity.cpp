@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "damped_oscillation.hpp"
+#include "material_point.hpp"
 
 namespace fsiv {
 
@@ -14,7 +15,7 @@ namespace {
 const char* grammar =
     "a quantity reads FIELD@x=C, FIELD@y=C (a profile along a line), FIELD:l1|l2|linf[:domain|fluid|solid] (over the "
     "domain), FIELD@(X,Y) (a point), series:NAME[:mean|max|min|amplitude|period|decay][@T0,T1], interface@x=C, "
-    "interface@y=C, centroid_x or centroid_y";
+    "interface@y=C, centroid_x, centroid_y, material_x@(X0,Y0) or material_y@(X0,Y0)";
 
 double number(const std::string& text, const std::string& whole) {
   size_t used = 0;
@@ -182,6 +183,10 @@ QuantitySpec parse_quantity(const std::string& text) {
       std::vector<std::string> xy = split_on(where.substr(1, where.size() - 2), ',');
       if (xy.size() != 2) throw std::invalid_argument("'" + text + "': a point reads FIELD@(X,Y)");
       q.kind = QuantitySpec::Kind::point;
+      if (name == "material_x" || name == "material_y") {
+        q.kind = QuantitySpec::Kind::material;
+        q.field = name.substr(9);
+      }
       q.x = number(xy[0], text);
       q.y = number(xy[1], text);
       return q;
@@ -217,6 +222,11 @@ Measure measure(const QuantitySpec& q, const RunFile& run, double time) {
   if (run.snapshot_times().empty()) throw std::runtime_error(run.path() + " has no snapshot");
   const int k = time < 0 ? run.snapshot_at(-1) : run.snapshot_nearest(time);
   m.t = run.snapshot_time(k);
+  if (q.kind == QuantitySpec::Kind::material) {
+    const std::array<double, 2> at = material_point(run, k, q.x, q.y);
+    m.value = q.field == "x" ? at[0] : at[1];
+    return m;
+  }
   m.field = field_of(run, k, q.field == "x" || q.field == "y" ? "solid_phi_s" : q.field);
   const StoredField& f = m.field;
   switch (q.kind) {
@@ -279,7 +289,8 @@ Measure measure(const QuantitySpec& q, const RunFile& run, double time) {
       return m;
     }
     case QuantitySpec::Kind::series:
-      break;
+    case QuantitySpec::Kind::material:
+      break;  // measured above
   }
   return m;
 }

@@ -18,6 +18,8 @@
 ///                           crossing from the line's low end, linear between points)
 ///   centroid_x, centroid_y  the centroid of the cells with solid_phi_s <= 0 (in
 ///                           axisymmetric scenes weighted by r)
+///   material_x@(X0,Y0), material_y@(X0,Y0)   where the material point at rest at
+///                           (X0, Y0) is now (material_point.hpp)
 ///
 /// Profiles are compared at the coarser run's points, with the finer run's field (or an
 /// exact solution) evaluated there by bilinear interpolation; the weights are ds along a
@@ -36,13 +38,13 @@
 namespace fsiv {
 
 struct QuantitySpec {
-  enum class Kind { line, field_norm, point, series, crossing, centroid };
+  enum class Kind { line, field_norm, point, series, crossing, centroid, material };
   std::string text;  ///< as given
   Kind kind = Kind::line;
-  std::string field;  ///< field, series name, or "x" / "y" for a centroid
+  std::string field;  ///< field, series name, or "x" / "y" for a centroid or material point
   GridLine line;
   std::string norm = "l2", region = "domain";
-  double x = 0, y = 0;
+  double x = 0, y = 0;  ///< a point, or a material point's rest position
   std::string reduction;  ///< series: "" (the value at the time) or a reduction
   std::optional<double> t0, t1;
   /// A profile (line or field norm): compared point by point, not as one number.

@@ -52,6 +52,7 @@ fsiv_test(test_steady_shear coupling)
 fsiv_test(test_threads unit)
 fsiv_test(test_bad_input unit)
 fsiv_test(test_compare compare WITH_LONG)
+fsiv_test(test_manufactured_disk compare)
 fsiv_test(test_stop unit)
 fsiv_test(test_fuzz unit)
 fsiv_test(test_restart unit)
@@ -62,6 +63,9 @@ add_dependencies(test_stop fsiv)
 target_compile_definitions(test_compare PRIVATE FSIV_CLI="$<TARGET_FILE:fsiv>")
 target_link_libraries(test_compare PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(test_compare fsiv)
+target_compile_definitions(test_manufactured_disk PRIVATE FSIV_CLI="$<TARGET_FILE:fsiv>")
+target_link_libraries(test_manufactured_disk PRIVATE nlohmann_json::nlohmann_json)
+add_dependencies(test_manufactured_disk fsiv)
 
 if(FSIV_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
@@ -101,6 +105,14 @@ add_test(NAME "fsiv_results.py: series and snapshots as fsiv run and fsiv sample
                  ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/scratch_fsiv_results)
 set_tests_properties("fsiv_results.py: series and snapshots as fsiv run and fsiv sample report them"
                      PROPERTIES LABELS compare)
+
+# The disk-twist manufactured solution: its forcing re-derived with sympy from the reference
+# map as SLS computes the stress, and the scene's expressions checked against it.
+add_test(NAME "mms: disk_twist's forcing is rho Du/Dt - mu lap u - div sigma of its exact motion, as its scene writes it"
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mms/disk_twist.py --check
+                 ${CMAKE_SOURCE_DIR}/data/scenes/disk_twist.toml)
+set_tests_properties("mms: disk_twist's forcing is rho Du/Dt - mu lap u - div sigma of its exact motion, as its scene writes it"
+                     PROPERTIES LABELS unit)
 
 # The XDMF files in ParaView (skipped without pvpython; .ci/setup does not install it).
 find_program(PVPYTHON pvpython)
