@@ -1,6 +1,7 @@
 #include "contour.hpp"
 
 #include <cmath>
+#include <stdexcept>
 #include <unordered_map>
 
 namespace fsiv {
@@ -25,6 +26,16 @@ struct Edges {
 };
 
 }  // namespace
+
+std::vector<Polyline> zero_contours(const Grid& g, const std::vector<double>& interior) {
+  if (interior.size() != static_cast<size_t>(g.nx) * static_cast<size_t>(g.ny))
+    throw std::invalid_argument("zero_contours: the values do not fill the grid's cells");
+  CellField f(g);
+  size_t k = 0;
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) f(i, j) = interior[k++];
+  return zero_contours(g, f);
+}
 
 std::vector<Polyline> zero_contours(const Grid& g, const CellField& phi) {
   Edges e{g, phi};

@@ -16,6 +16,8 @@ struct Polyline {
 };
 
 std::vector<Polyline> zero_contours(const Grid& grid, const CellField& phi);
+/// The same from interior values, row by row (as a run file stores a cell field).
+std::vector<Polyline> zero_contours(const Grid& grid, const std::vector<double>& interior);
 
 /// Length (planar) of the polylines; a check for tests and diagnostics.
 double total_length(const std::vector<Polyline>& lines);

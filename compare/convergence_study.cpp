@@ -85,7 +85,7 @@ QuantityStudy measure_quantity(const StudySpec& spec, const QuantitySpec& qs, co
     if (qs.profile()) {
       q.finest = {m.back()};
       std::vector<double> d;
-      for (size_t k = 0; k + 1 < n; ++k) d.push_back(norm_of(profile_difference(m[k], m[k + 1]), norm));
+      for (size_t k = 0; k + 1 < n; ++k) d.push_back(measure_distance(qs, m[k], m[k + 1], norm));
       q.estimate = estimate_from_differences(h, d, spec.range, std::max(spec.floor, floor_rel * scale_of(q)));
     } else {
       for (const Measure& x : m) q.values.push_back(x.value);
@@ -99,7 +99,7 @@ QuantityStudy measure_quantity(const StudySpec& spec, const QuantitySpec& qs, co
       switch (ref.kind) {
         case ReferenceSpec::Kind::finest:
           if (k + 1 == n) continue;
-          e = qs.profile() ? norm_of(profile_difference(m[k], m.back()), norm) : std::fabs(q.values[k] - q.values.back());
+          e = qs.profile() ? measure_distance(qs, m[k], m.back(), norm) : std::fabs(q.values[k] - q.values.back());
           break;
         case ReferenceSpec::Kind::extrapolated:
           if (qs.profile()) continue;
@@ -115,7 +115,7 @@ QuantityStudy measure_quantity(const StudySpec& spec, const QuantitySpec& qs, co
                                         "(for example exact:0.0113 or exact:exp(-t))");
           const std::string field = qs.kind == QuantitySpec::Kind::material ? "material_" + qs.field : qs.field;
           const ExactField exact = exact_solution(ref.detail, has_field ? field : "u", scenes[k]);
-          if (qs.profile()) e = norm_of(profile_error(m[k], exact), norm);
+          if (qs.profile()) e = measure_error(qs, m[k], exact, norm);
           else if (at_point) e = std::fabs(q.values[k] - exact(qs.x, qs.y, m[k].t));
           else e = std::fabs(q.values[k] - exact(0, 0, m[k].t));
           break;
@@ -226,9 +226,9 @@ StudyResult run_study(const StudySpec& spec, const std::string& dir, const RunPo
       v.band = std::hypot(qa.estimate.band, qb.estimate.band);
       if (qa.failure.empty() && qb.failure.empty()) {
         if (spec.quantities[i].profile()) {
-          const std::string norm = spec.quantities[i].kind == QuantitySpec::Kind::field_norm ? spec.quantities[i].norm
-                                                                                               : spec.norm;
-          v.difference = norm_of(profile_difference(qa.finest.front(), qb.finest.front()), norm);
+          const QuantitySpec& qs = spec.quantities[i];
+          const std::string norm = qs.kind == QuantitySpec::Kind::field_norm ? qs.norm : spec.norm;
+          v.difference = measure_distance(qs, qa.finest.front(), qb.finest.front(), norm);
         } else {
           v.difference = std::fabs(qa.estimate.reference - qb.estimate.reference);
         }

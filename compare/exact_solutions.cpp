@@ -56,8 +56,9 @@ ExactField exact_solution(const std::string& spec, const std::string& field, con
         return -(std::cos(2 * x) + std::cos(2 * y)) * std::exp(-4 * nu * t) / 4;
       };
     }
-    only_fields(spec, field, {"u", "v"});
+    only_fields(spec, field, {"u", "v", "solid_phi_s"});
     if (field == "v") return [](double, double, double) { return 0.0; };
+    if (field == "solid_phi_s") return [](double, double y, double) { return y - CouetteSandwich{}.Ls; };
     auto c = std::make_shared<CouetteSandwich>();
     c->rho = rho;
     c->mu_f = mu;
@@ -79,7 +80,7 @@ ExactField exact_solution(const std::string& spec, const std::string& field, con
   }
   if (spec == "disk_twist") {
     // p: a back-end's isotropic stress part moves into it.
-    only_fields(spec, field, {"u", "v", "material_x", "material_y"});
+    only_fields(spec, field, {"u", "v", "material_x", "material_y", "solid_phi_s"});
     const toml::table scene = parse_scene(scene_toml);
     const std::pair<const char*, double> derived_for[] = {
         {"fluids[0].density", 1.0}, {"fluids[0].viscosity", 0.01}, {"solid.bodies[0].shear_modulus", 1.0}};
@@ -104,6 +105,7 @@ ExactField exact_solution(const std::string& spec, const std::string& field, con
         return along_x ? cx + c * (x0 - cx) - s * (y0 - cy) : cy + s * (x0 - cx) + c * (y0 - cy);
       };
     }
+    if (field == "solid_phi_s") return [=](double x, double y, double) { return std::hypot(x - cx, y - cy) - radius; };
     if (field == "u") return [=](double x, double y, double t) { return -turn_rate(x, y, t) * (y - cy); };
     return [=](double x, double y, double t) { return turn_rate(x, y, t) * (x - cx); };
   }

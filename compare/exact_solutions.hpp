@@ -8,7 +8,8 @@
 ///   couette_sandwich     u(y, t) of the periodic state of the Couette sandwich
 ///                        (Sugiyama et al. 2011; couette_sandwich.hpp), v = 0. The lid is
 ///                        sin(pi t); rho, mu from fluids[0], G from solid.bodies[0], the
-///                        layer's top at y = 0.5, the lid at the domain's top.
+///                        layer's top at y = 0.5 (solid_phi_s = y - 0.5), the lid at the
+///                        domain's top.
 ///   taylor_green         u = -cos x sin y e^{-2 nu t}, v = sin x cos y e^{-2 nu t},
 ///                        p = -(cos 2x + cos 2y) e^{-4 nu t} / 4, nu = mu / rho of fluids[0]
 ///                        (Taylor & Green 1937).
@@ -19,8 +20,8 @@
 ///                        theta = A (1 - cos(omega t)) q^3, q = 1 - r^2 / R^2, A = 0.1,
 ///                        omega = 2 pi, so u = r theta_t e_theta inside, 0 outside
 ///                        (data/scenes/disk_twist.toml, tests/mms/disk_twist.py): u, v,
-///                        and material_x, material_y (the rest position (x, y) turned by
-///                        theta about the centre).
+///                        material_x, material_y (the rest position (x, y) turned by theta
+///                        about the centre), solid_phi_s = r - R (the disk keeps its shape).
 #include <functional>
 #include <string>
 #include <vector>

@@ -11,14 +11,6 @@
 namespace fsiv {
 namespace {
 
-CellField cell_field(const Grid& g, const std::vector<double>& values) {
-  CellField f(g);
-  size_t k = 0;
-  for (int j = 0; j < g.ny; ++j)
-    for (int i = 0; i < g.nx; ++i) f(i, j) = values.at(k++);
-  return f;
-}
-
 double max_or_zero(const RunFile& r, const std::string& name) {
   double m = 0;
   if (r.has_series(name))
@@ -123,7 +115,7 @@ RunComparison compare_runs(const std::string& pa, const std::string& pb, const s
     c.velocity_domain = difference_norms(diff, zero, w);
     c.velocity_solid = difference_norms(diff, zero, w_solid);
     if (!phi_a.empty() && !phi_b.empty()) {
-      auto ca = zero_contours(g, cell_field(g, phi_a)), cb = zero_contours(g, cell_field(g, phi_b));
+      auto ca = zero_contours(g, phi_a), cb = zero_contours(g, phi_b);
       if (!ca.empty() && !cb.empty()) c.interface = interface_distance(ca, cb, g.min_spacing() / 8);
     }
     if (line) {

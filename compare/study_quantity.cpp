@@ -15,7 +15,8 @@ namespace {
 const char* grammar =
     "a quantity reads FIELD@x=C, FIELD@y=C (a profile along a line), FIELD:l1|l2|linf[:domain|fluid|solid] (over the "
     "domain), FIELD@(X,Y) (a point), series:NAME[:mean|max|min|amplitude|period|decay][@T0,T1], interface@x=C, "
-    "interface@y=C, centroid_x, centroid_y, material_x@(X0,Y0) or material_y@(X0,Y0)";
+    "interface@y=C, interface:hausdorff, interface:mean, centroid_x, centroid_y, material_x@(X0,Y0) or "
+    "material_y@(X0,Y0)";
 
 double number(const std::string& text, const std::string& whole) {
   size_t used = 0;
@@ -146,6 +147,14 @@ QuantitySpec parse_quantity(const std::string& text) {
   if (text == "centroid_x" || text == "centroid_y") {
     q.kind = QuantitySpec::Kind::centroid;
     q.field = text.substr(9);
+    return q;
+  }
+  if (text.rfind("interface:", 0) == 0) {
+    q.kind = QuantitySpec::Kind::contour;
+    q.field = "solid_phi_s";
+    q.norm = text.substr(10);
+    if (q.norm != "hausdorff" && q.norm != "mean")
+      throw std::invalid_argument("'" + text + "': the interface's distance is hausdorff or mean");
     return q;
   }
   if (text.rfind("series:", 0) == 0) {
@@ -288,6 +297,11 @@ Measure measure(const QuantitySpec& q, const RunFile& run, double time) {
       if (m.px.empty()) throw std::runtime_error(run.path() + ": no point of '" + q.field + "' in the " + q.region);
       return m;
     }
+    case QuantitySpec::Kind::contour:
+      m.contours = zero_contours(g, f.values);
+      if (m.contours.empty())
+        throw std::runtime_error(run.path() + ": the solid has no zero contour at t = " + std::to_string(m.t));
+      return m;
     case QuantitySpec::Kind::series:
     case QuantitySpec::Kind::material:
       break;  // measured above
@@ -336,6 +350,27 @@ Norms profile_error(const Measure& a, const QuantitySpec& q, const std::vector<s
   }
   if (e.empty()) throw std::invalid_argument("the reference file has no point inside the domain along " + q.text);
   return norms_of(e, std::vector<double>(e.size(), 1.0 / static_cast<double>(e.size())));
+}
+
+double measure_distance(const QuantitySpec& q, const Measure& a, const Measure& b, const std::string& norm) {
+  if (q.kind != QuantitySpec::Kind::contour) return norm_of(profile_difference(a, b), norm);
+  const InterfaceDistance d = interface_distance(a.contours, b.contours, std::min(a.grid.dx, a.grid.dy) / 8);
+  return q.norm == "hausdorff" ? d.hausdorff : d.mean;
+}
+
+double measure_error(const QuantitySpec& q, const Measure& a, const ExactField& exact, const std::string& norm) {
+  if (q.kind != QuantitySpec::Kind::contour) return norm_of(profile_error(a, exact), norm);
+  const Grid& g = a.grid;
+  const Grid fine(4 * g.nx, 4 * g.ny, g.x0, g.x1(), g.y0, g.y1(), g.coordinates);
+  std::vector<double> phi;
+  phi.reserve(static_cast<size_t>(fine.nx) * static_cast<size_t>(fine.ny));
+  for (int j = 0; j < fine.ny; ++j)
+    for (int i = 0; i < fine.nx; ++i) phi.push_back(exact(fine.x_cell(i), fine.y_cell(j), a.t));
+  Measure e = a;
+  e.grid = fine;
+  e.contours = zero_contours(fine, phi);
+  if (e.contours.empty()) throw std::invalid_argument("the exact level set has no zero contour in the domain");
+  return measure_distance(q, a, e, norm);
 }
 
 double norm_of(const Norms& n, const std::string& name) {

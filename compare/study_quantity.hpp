@@ -18,6 +18,10 @@
 ///                           crossing from the line's low end, linear between points)
 ///   centroid_x, centroid_y  the centroid of the cells with solid_phi_s <= 0 (in
 ///                           axisymmetric scenes weighted by r)
+///   interface:hausdorff, interface:mean   the zero contour as a whole: levels compared
+///                           by the Hausdorff or mean distance of their contours
+///                           (metrics.hpp), an exact level set's contour sampled on a
+///                           grid four times finer than the run's
 ///   material_x@(X0,Y0), material_y@(X0,Y0)   where the material point at rest at
 ///                           (X0, Y0) is now (material_point.hpp)
 ///
@@ -29,6 +33,7 @@
 #include <string>
 #include <vector>
 
+#include "contour.hpp"
 #include "exact_solutions.hpp"
 #include "grid.hpp"
 #include "line_sample.hpp"
@@ -38,7 +43,7 @@
 namespace fsiv {
 
 struct QuantitySpec {
-  enum class Kind { line, field_norm, point, series, crossing, centroid, material };
+  enum class Kind { line, field_norm, point, series, crossing, centroid, material, contour };
   std::string text;  ///< as given
   Kind kind = Kind::line;
   std::string field;  ///< field, series name, or "x" / "y" for a centroid or material point
@@ -47,8 +52,8 @@ struct QuantitySpec {
   double x = 0, y = 0;  ///< a point, or a material point's rest position
   std::string reduction;  ///< series: "" (the value at the time) or a reduction
   std::optional<double> t0, t1;
-  /// A profile (line or field norm): compared point by point, not as one number.
-  bool profile() const { return kind == Kind::line || kind == Kind::field_norm; }
+  /// A profile (line, field norm, contour): compared as a whole, not as one number.
+  bool profile() const { return kind == Kind::line || kind == Kind::field_norm || kind == Kind::contour; }
 };
 
 /// Throws std::invalid_argument with the grammar above if `text` is not a quantity.
@@ -62,6 +67,7 @@ struct Measure {
   std::vector<double> px, py, w, values;
   Grid grid;
   StoredField field;
+  std::vector<Polyline> contours;  ///< interface:DISTANCE
 };
 
 /// Throws std::runtime_error naming the file if the run lacks what the quantity needs.
@@ -77,6 +83,12 @@ Norms profile_error(const Measure& a, const ExactField& exact);
 /// A profile against "coordinate,value" rows along its line (reference_profile.hpp):
 /// L1 the mean |e|, L2 the root mean square, Linf the largest, over the rows' points.
 Norms profile_error(const Measure& a, const QuantitySpec& q, const std::vector<std::pair<double, double>>& rows);
+
+/// How far apart two levels' measures of a profile quantity are: the norm `norm` of
+/// their difference at a's points, or the contours' distance for interface:DISTANCE.
+double measure_distance(const QuantitySpec& q, const Measure& a, const Measure& b, const std::string& norm);
+/// The same against an exact solution (for the interface, a level set: negative inside).
+double measure_error(const QuantitySpec& q, const Measure& a, const ExactField& exact, const std::string& norm);
 
 /// The norm named "l1", "l2" or "linf" of n.
 double norm_of(const Norms& n, const std::string& name);

@@ -17,7 +17,8 @@ std::string num(double v, const char* format = "{:.4e}") {
 nlohmann::json json_number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 std::string what_error(const StudySpec& spec, const QuantitySpec& q) {
-  const std::string norm = q.kind == QuantitySpec::Kind::field_norm ? q.norm : (q.profile() ? spec.norm : "abs");
+  const bool own_norm = q.kind == QuantitySpec::Kind::field_norm || q.kind == QuantitySpec::Kind::contour;
+  const std::string norm = own_norm ? q.norm : (q.profile() ? spec.norm : "abs");
   return norm + " error against " + spec.reference.text;
 }
 
