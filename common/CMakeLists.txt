@@ -2,7 +2,7 @@
 add_library(fsiv_common
   advection.cpp body_force.cpp boundary.cpp expression.cpp fluid_model.cpp grid.cpp
   contour.cpp divergence_free_band.cpp hdf5_file.cpp level_set.cpp line_sample.cpp operators.cpp parallel.cpp reference_profile.cpp
-  run_driver.cpp shape.cpp stop_request.cpp xdmf_writer.cpp
+  run_driver.cpp shape.cpp stop_request.cpp write_error.cpp xdmf_writer.cpp
   run_file.cpp run_writer.cpp scene.cpp separable_solver.cpp simulation.cpp solid_coupling.cpp solid_model.cpp spd_solver.cpp viscous_solve.cpp weighted_gram.cpp)
 target_include_directories(fsiv_common PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
                                          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/fsiv>)

@@ -1,8 +1,11 @@
 #include "hdf5_file.hpp"
 
 #include <algorithm>
-
+#include <cstdlib>
+#include <cstring>
 #include <stdexcept>
+
+#include "write_error.hpp"
 
 namespace fsiv {
 
@@ -10,6 +13,22 @@ namespace {
 
 [[noreturn]] void fail(const std::string& what, const std::string& path) {
   throw std::runtime_error("HDF5: " + what + " (" + path + ")");
+}
+
+/// The system's cause of the error on HDF5's stack: its file drivers record errno in the
+/// message ("..., errno = 28, error message = 'No space left on device', ...").
+herr_t find_errno(unsigned, const H5E_error2_t* e, void* data) {
+  const char* at = e->desc ? std::strstr(e->desc, "errno = ") : nullptr;
+  if (at) *static_cast<int*>(data) = std::atoi(at + 8);
+  return 0;
+}
+
+/// A write that failed: WriteError with the system's cause where HDF5 recorded one.
+[[noreturn]] void fail_write(const std::string& what, const std::string& path) {
+  int err = 0;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, find_errno, &err);
+  const std::string file = path.substr(0, path.find(':'));
+  throw WriteError(file, "HDF5: " + what + " (" + path + ")" + (err ? ": " + errno_text(err) : ""));
 }
 
 struct Handle {
@@ -47,7 +66,7 @@ bool Hdf5Group::has(const std::string& name) const {
 
 Hdf5Group Hdf5Group::create_group(const std::string& name) {
   hid_t g = H5Gcreate2(id_, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  if (g < 0) fail("cannot create group", path_ + "/" + name);
+  if (g < 0) fail_write("cannot create group", path_ + "/" + name);
   return Hdf5Group(g, path_ + "/" + name);
 }
 
@@ -88,9 +107,9 @@ static void write_array(hid_t parent, const std::string& path, const std::string
   if (H5Lexists(parent, name.c_str(), H5P_DEFAULT) > 0) H5Ldelete(parent, name.c_str(), H5P_DEFAULT);
   Handle set{H5Dcreate2(parent, name.c_str(), type, space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
              H5Dclose};
-  if (set.id < 0) fail("cannot create dataset", path + "/" + name);
+  if (set.id < 0) fail_write("cannot create dataset", path + "/" + name);
   if (!data.empty() && H5Dwrite(set.id, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
-    fail("cannot write dataset", path + "/" + name);
+    fail_write("cannot write dataset", path + "/" + name);
 }
 
 void Hdf5Group::write(const std::string& name, const std::vector<double>& data, std::vector<hsize_t> dims) {
@@ -99,6 +118,33 @@ void Hdf5Group::write(const std::string& name, const std::vector<double>& data, 
 
 void Hdf5Group::write(const std::string& name, const std::vector<int>& data, std::vector<hsize_t> dims) {
   write_array(id_, path_, name, data, std::move(dims), H5T_NATIVE_INT);
+}
+
+void Hdf5Group::append(const std::string& name, const std::vector<double>& values) {
+  const std::string where = path_ + "/" + name;
+  hsize_t old_size = 0;
+  Handle set{-1, H5Dclose};
+  if (has(name)) {
+    set.id = H5Dopen2(id_, name.c_str(), H5P_DEFAULT);
+    Handle space{H5Dget_space(set.id), H5Sclose};
+    if (set.id < 0 || H5Sget_simple_extent_ndims(space.id) != 1) fail("not a series dataset", where);
+    H5Sget_simple_extent_dims(space.id, &old_size, nullptr);
+  } else {
+    const hsize_t zero = 0, unlimited = H5S_UNLIMITED, chunk = 1024;
+    Handle space{H5Screate_simple(1, &zero, &unlimited), H5Sclose};
+    Handle plist{H5Pcreate(H5P_DATASET_CREATE), H5Pclose};
+    H5Pset_chunk(plist.id, 1, &chunk);
+    set.id = H5Dcreate2(id_, name.c_str(), H5T_NATIVE_DOUBLE, space.id, H5P_DEFAULT, plist.id, H5P_DEFAULT);
+    if (set.id < 0) fail_write("cannot create dataset", where);
+  }
+  if (values.empty()) return;
+  const hsize_t n = values.size(), new_size = old_size + n;
+  if (H5Dset_extent(set.id, &new_size) < 0) fail_write("cannot extend dataset", where);
+  Handle file_space{H5Dget_space(set.id), H5Sclose};
+  Handle mem_space{H5Screate_simple(1, &n, nullptr), H5Sclose};
+  H5Sselect_hyperslab(file_space.id, H5S_SELECT_SET, &old_size, nullptr, &n, nullptr);
+  if (H5Dwrite(set.id, H5T_NATIVE_DOUBLE, mem_space.id, file_space.id, H5P_DEFAULT, values.data()) < 0)
+    fail_write("cannot write dataset", where);
 }
 
 std::vector<double> Hdf5Group::read(const std::string& name, std::vector<hsize_t>* dims) const {
@@ -124,7 +170,7 @@ void Hdf5Group::write_text(const std::string& name, const std::string& text) {
   Handle space{H5Screate(H5S_SCALAR), H5Sclose};
   Handle set{H5Dcreate2(id_, name.c_str(), type.id, space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose};
   if (set.id < 0 || H5Dwrite(set.id, type.id, H5S_ALL, H5S_ALL, H5P_DEFAULT, text.empty() ? "" : text.data()) < 0)
-    fail("cannot write text dataset " + name, path_);
+    fail_write("cannot write text dataset " + name, path_);
 }
 
 std::string Hdf5Group::read_text(const std::string& name) const {
@@ -147,7 +193,7 @@ void Hdf5Group::set_attribute(const std::string& name, double value) {
   if (H5Aexists(id_, name.c_str()) > 0) H5Adelete(id_, name.c_str());
   Handle attr{H5Acreate2(id_, name.c_str(), H5T_NATIVE_DOUBLE, space.id, H5P_DEFAULT, H5P_DEFAULT), H5Aclose};
   if (attr.id < 0 || H5Awrite(attr.id, H5T_NATIVE_DOUBLE, &value) < 0)
-    fail("cannot write attribute " + name, path_);
+    fail_write("cannot write attribute " + name, path_);
 }
 
 void Hdf5Group::set_dataset_attribute(const std::string& dataset, const std::string& name, const std::string& value) {
@@ -161,7 +207,7 @@ void Hdf5Group::set_dataset_attribute(const std::string& dataset, const std::str
                                 H5P_DEFAULT),
               H5Aclose};
   if (attr.id < 0 || H5Awrite(attr.id, type.id, value.empty() ? "" : value.data()) < 0)
-    fail("cannot write attribute " + name + (dataset == "." ? "" : " of " + dataset), path_);
+    fail_write("cannot write attribute " + name + (dataset == "." ? "" : " of " + dataset), path_);
 }
 
 bool Hdf5Group::has_attribute(const std::string& name) const { return H5Aexists(id_, name.c_str()) > 0; }
@@ -188,19 +234,43 @@ double Hdf5Group::double_attribute(const std::string& name) const {
 }
 
 Hdf5File::Hdf5File(const std::string& filename, Mode mode) : root_(-1, filename + ":") {
+  // No library clean-up at exit: a file abandoned after a failed write must not be
+  // flushed then (its half-written metadata would spoil what is on disk), and HDF5's
+  // clean-up of such a file crashed. Every file here is closed explicitly.
+  static const bool no_atexit = (H5dont_atexit(), true);
+  (void)no_atexit;
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported by exceptions
   file_ = mode == Mode::create ? H5Fcreate(filename.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT)
                                : H5Fopen(filename.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (file_ < 0) fail(mode == Mode::create ? "cannot create file" : "cannot open file", filename);
+  if (file_ < 0) {
+    if (mode == Mode::create) fail_write("cannot create file", filename);
+    fail("cannot open file", filename);
+  }
   hid_t root = H5Gopen2(file_, "/", H5P_DEFAULT);
   root_ = Hdf5Group(root, filename + ":");
 }
 
 Hdf5File::~Hdf5File() {
+  if (file_ < 0) return;
   root_ = Hdf5Group(-1, "");
-  if (file_ >= 0) H5Fclose(file_);
+  H5Fclose(file_);
 }
 
-void Hdf5File::flush() { H5Fflush(file_, H5F_SCOPE_GLOBAL); }
+void Hdf5File::flush() {
+  if (H5Fflush(file_, H5F_SCOPE_GLOBAL) < 0) fail_write("cannot flush the file", root_.path());
+}
+
+void Hdf5File::close() {
+  if (file_ < 0) return;
+  const std::string path = root_.path();
+  root_ = Hdf5Group(-1, "");
+  const hid_t f = file_;
+  file_ = -1;
+  if (H5Fclose(f) < 0) fail_write("cannot close the file", path);
+}
+
+void Hdf5File::abandon() {
+  file_ = -1;  // the root group's id closes with root_; the file's stays open, unflushed
+}
 
 }  // namespace fsiv

@@ -2,7 +2,8 @@
 /// \file hdf5_file.hpp
 /// A small RAII layer over the HDF5 C API (measured here: the C++ API adds odd
 /// definitions). Groups own their hid_t; errors become std::runtime_error naming the
-/// file and object. Datasets are double arrays in row-major order.
+/// file and object, and a failed write WriteError with the system's cause
+/// (write_error.hpp). Datasets are double arrays in row-major order.
 #include <hdf5.h>
 
 #include <string>
@@ -31,6 +32,9 @@ class Hdf5Group {
 
   void write(const std::string& name, const std::vector<double>& data, std::vector<hsize_t> dims = {});
   void write(const std::string& name, const std::vector<int>& data, std::vector<hsize_t> dims = {});
+  /// Appends to the 1-D dataset `name`, created (chunked, extendible) if absent: a series
+  /// that grows in the file as the run goes.
+  void append(const std::string& name, const std::vector<double>& values);
   std::vector<double> read(const std::string& name, std::vector<hsize_t>* dims = nullptr) const;
   /// A text as a scalar string dataset: unlike an attribute (64 KB at most in an object
   /// header), a dataset holds a text of any length.
@@ -59,7 +63,14 @@ class Hdf5File {
   ~Hdf5File();
   Hdf5Group& root() { return root_; }
   const Hdf5Group& root() const { return root_; }
+  /// Writes everything to disk: what is there afterwards is a file that opens.
   void flush();
+  /// Closes the file, throwing WriteError if its last writes fail (the destructor closes
+  /// silently).
+  void close();
+  /// After a failed write: never touch the file again (no flush, no close), so that it
+  /// stays as the last flush left it. Its handle is left open until the process exits.
+  void abandon();
 
  private:
   hid_t file_ = -1;

@@ -8,6 +8,8 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include "run_writer.hpp"
 #include "stop_request.hpp"
@@ -69,6 +71,20 @@ ReferenceResult check_reference(const Simulation& sim, const ReferenceProfile& r
   return r;
 }
 
+std::string memory_context(const Grid& g) {
+  const double cells = static_cast<double>(g.nx) * static_cast<double>(g.ny);
+  std::ostringstream os;
+  os << "the grid's " << static_cast<long long>(cells) << " cells need some " << std::llround(4096.0 * cells / 1e6)
+     << " MB (4 KB a cell; a ZFM solid 2.4 times more)";
+  struct rlimit limit {};
+  if (getrlimit(RLIMIT_AS, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY)
+    os << ", the process may use " << limit.rlim_cur / 1000000 << " MB (ulimit -v)";
+  else
+    os << ", the machine has " << std::llround(static_cast<double>(sysconf(_SC_PHYS_PAGES)) *
+                                              static_cast<double>(sysconf(_SC_PAGE_SIZE)) / 1e6) << " MB";
+  return os.str();
+}
+
 RunSummary run_simulation(Simulation& sim, const RunOptions& opt) {
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
@@ -122,6 +138,12 @@ RunSummary run_simulation(Simulation& sim, const RunOptions& opt) {
         rec = sim.step(dt);
         failure = watchdog(sim);
       }
+    } catch (const std::bad_alloc&) {
+      if (writer) writer->keep();
+      std::ostringstream os;
+      os << "out of memory in step " << sim.steps() + 1 << " at t = " << sim.time() << ": " << memory_context(sim.grid())
+         << (writer ? "; " + writer->path() + ".partial keeps the snapshots written before" : std::string());
+      throw OutOfMemory(os.str());
     } catch (const std::runtime_error& e) {
       failure = e.what();
     } catch (const std::exception& e) {  // a library's logic_error: still a failed step, not bad input

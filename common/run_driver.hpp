@@ -7,6 +7,7 @@
 /// state as a snapshot, and returns status "blew_up". A SIGINT or SIGTERM
 /// (stop_request.hpp) stops it between steps: the state reached is written as a final
 /// snapshot, and the status is "interrupted".
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,20 @@ struct RunSummary {
   std::vector<ReferenceResult> references;
 };
 
+/// Memory ran out (std::bad_alloc) during the run: what was asked for, and the run file
+/// keeps its snapshots (RUN.h5.partial).
+class OutOfMemory : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// What a grid's run needs against what the process may have: "the grid's 160801 cells
+/// need some 659 MB (4 KB a cell; a ZFM solid 2.4 times more), the process may use
+/// 300 MB (ulimit -v)". For messages about running out of memory.
+std::string memory_context(const Grid& grid);
+
+/// Throws WriteError if the run file cannot be written (what it keeps is in the
+/// message), OutOfMemory if memory runs out in a step.
 RunSummary run_simulation(Simulation& sim, const RunOptions& options);
 
 /// Compares the simulation's current velocity with one reference profile.

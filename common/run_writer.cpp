@@ -11,6 +11,7 @@
 
 #include "hdf5_file.hpp"
 #include "restart_state.hpp"
+#include "write_error.hpp"
 
 #ifndef FSIV_VERSION
 #define FSIV_VERSION "unknown"
@@ -38,6 +39,17 @@ long live_lock_owner(const std::string& lock) {
   std::ifstream(lock) >> owner;
   return owner > 0 && kill(static_cast<pid_t>(owner), 0) == 0 ? owner : 0;
 }
+
+/// The size of a file on disk, 0 if it cannot be read.
+long long file_size(const std::string& path) {
+  std::error_code ec;
+  const auto n = std::filesystem::file_size(path, ec);
+  return ec ? 0 : static_cast<long long>(n);
+}
+
+/// Room kept beyond every reservation: enough to record why a run stopped and close
+/// its file when the next write does not fit.
+constexpr long long status_room = 64 * 1024;
 
 }  // namespace
 
@@ -70,7 +82,7 @@ RunWriter::Lock::Lock(const std::string& run) : path_(run + ".lock") {
     std::remove(path_.c_str());  // its writer has died (killed): take the lock over
   }
   std::remove(mine.c_str());
-  throw std::runtime_error("cannot create " + path_ + ": " + std::strerror(error));
+  throw WriteError(path_, errno_text(error));
 }
 
 RunWriter::Lock::~Lock() { std::remove(path_.c_str()); }
@@ -84,7 +96,19 @@ RunWriter::RunWriter(const std::string& path, const Simulation& sim)
     for (const auto& n : sim.solid().extra_diagnostic_names()) names_.push_back("solid_" + n);
   }
   series_.resize(names_.size());
-  file_ = std::make_unique<Hdf5File>(partial_, Hdf5File::Mode::create);
+  try {
+    file_ = std::make_unique<Hdf5File>(partial_, Hdf5File::Mode::create);
+    write_header(sim);
+  } catch (const WriteError&) {  // nothing of the run yet: no file is left
+    if (file_) file_->abandon();
+    std::remove(partial_.c_str());
+    throw;
+  }
+  // The first snapshot's size, before one is measured: some sixteen cell arrays.
+  snapshot_bytes_ = 8LL * (grid_.nx + 1) * (grid_.ny + 1) * 16;
+}
+
+void RunWriter::write_header(const Simulation& sim) {
   Hdf5Group& root = file_->root();
   root.write_text("scene", sim.scene().resolved);  // a dataset: a scene may exceed an attribute's 64 KB
   // Absolute: a run continued from this file (fsiv run --restart) finds the scene's
@@ -109,17 +133,76 @@ RunWriter::RunWriter(const std::string& path, const Simulation& sim)
   g.set_attribute("y0", grid_.y0);
   g.set_attribute("y1", grid_.y1());
   root.create_group("snapshots");
+  Hdf5Group series = root.create_group("series");
+  for (const std::string& n : names_) series.append(n, {});
+  if (solid_present_)
+    for (const SolidFigure& f : solid_figures()) series.set_dataset_attribute(f.series, "unit", f.unit);
+  file_->flush();
 }
 
 RunWriter::~RunWriter() {
-  if (!finished_) {
+  if (!finished_ && !failed_) {
     file_.reset();
     std::remove(partial_.c_str());
   }
 }
 
+void RunWriter::keep() { failed_ = true; }
+
+template <class Write>
+void RunWriter::guarded(long long bytes, Write&& write) {
+  if (failed_) throw std::logic_error("RunWriter: a write after a failed one");
+  try {
+    reserve_space(partial_, bytes + status_room);
+  } catch (const WriteError& e) {
+    // Nothing of this write has reached the file: it is as the last flush left it, so it
+    // can still record why the run stops, in the room kept for that, and close whole.
+    failed_ = true;
+    try {
+      reserve_space(partial_, status_room);
+      file_->root().set_attribute("status", std::string("write_failed"));
+      file_->root().set_attribute("stop_reason", std::string(e.what()));
+      file_->close();
+    } catch (const WriteError&) {
+      file_->abandon();
+    }
+    throw WriteError(e.file(), e.cause() + kept());
+  }
+  try {
+    write();
+  } catch (const WriteError& e) {
+    failed_ = true;
+    file_->abandon();  // a half-written part stays unreferenced: the last flush is what opens
+    throw WriteError(e.file(), e.cause() + kept());
+  }
+}
+
+std::string RunWriter::kept() const {
+  if (snapshots_.empty()) return "";
+  return "; " + partial_ + " keeps its " + std::to_string(snapshots_.size()) + " snapshot" +
+         (snapshots_.size() == 1 ? "" : "s") + " to t = " + std::to_string(snapshots_.back().t) +
+         " and the series to then (it opens as it is; the run's end and its restart state are not in it)";
+}
+
+void RunWriter::flush_series() {
+  Hdf5Group series = file_->root().open_group("series");
+  for (size_t k = 0; k < series_.size(); ++k)
+    series.append(names_[k], std::vector<double>(series_[k].begin() + static_cast<std::ptrdiff_t>(series_flushed_),
+                                                 series_[k].end()));
+  series_flushed_ = series_.empty() ? 0 : series_[0].size();
+}
+
 void RunWriter::write_fields(const Grid& g, const VelocityField& vel, const CellField& p, double t, long step,
                              bool last_good, const Simulation* extras) {
+  const long long before = file_size(partial_);
+  guarded(2 * snapshot_bytes_ + 8LL * static_cast<long long>(series_.size()) *
+                                    static_cast<long long>(series_.empty() ? 0 : series_[0].size() - series_flushed_),
+          [&] { write_fields_now(g, vel, p, t, step, last_good, extras); });
+  snapshot_bytes_ = std::max(snapshot_bytes_ / 2, file_size(partial_) - before);
+}
+
+void RunWriter::write_fields_now(const Grid& g, const VelocityField& vel, const CellField& p, double t, long step,
+                                 bool last_good, const Simulation* extras) {
   char name[16];
   std::snprintf(name, sizeof name, "%06zu", snapshots_.size());
   Hdf5Group snaps = file_->root().open_group("snapshots");
@@ -149,8 +232,9 @@ void RunWriter::write_fields(const Grid& g, const VelocityField& vel, const Cell
       s.write("solid_phi_s", phi.interior(), {ny, nx});
     }
   }
-  snapshots_.push_back({name, t, snapshot_datasets(s), extras ? extras->solid().snapshot_meshes() : std::vector<SnapshotMesh>{}});
+  flush_series();
   file_->flush();
+  snapshots_.push_back({name, t, snapshot_datasets(s), extras ? extras->solid().snapshot_meshes() : std::vector<SnapshotMesh>{}});
 }
 
 void RunWriter::write_snapshot(const Simulation& sim) {
@@ -184,27 +268,40 @@ void RunWriter::continue_series(const std::string& path) {
 }
 
 void RunWriter::write_restart(const Simulation& sim) {
-  Hdf5Group state = file_->root().create_group("restart");
-  sim.write_state(state);
-  file_->flush();
+  // The fields, the solvers' history and the solid's state: 3.0 to 3.7 snapshots measured
+  // (SLS and ZFM, 64^2 and 101^2).
+  guarded(6 * snapshot_bytes_, [&] {
+    Hdf5Group state = file_->root().create_group("restart");
+    sim.write_state(state);
+    file_->flush();
+  });
 }
 
 void RunWriter::finish(const std::string& status, const std::string& reason, long steps, double t, double wall_s) {
-  Hdf5Group& root = file_->root();
-  Hdf5Group series = root.create_group("series");
-  for (size_t k = 0; k < series_.size(); ++k) series.write(names_[k], series_[k]);
-  if (solid_present_)
-    for (const SolidFigure& f : solid_figures()) series.set_dataset_attribute(f.series, "unit", f.unit);
-  root.set_attribute("status", status);
-  root.set_attribute("stop_reason", reason);
-  root.set_attribute("steps", static_cast<double>(steps));
-  root.set_attribute("t_final", t);
-  root.set_attribute("wall_s", wall_s);
-  file_.reset();
-  if (std::rename(partial_.c_str(), path_.c_str()) != 0)
-    throw std::runtime_error("cannot rename " + partial_ + " to " + path_);
+  guarded(8LL * static_cast<long long>(series_.size()) *
+              static_cast<long long>(series_.empty() ? 0 : series_[0].size() - series_flushed_),
+          [&] {
+            flush_series();
+            Hdf5Group& root = file_->root();
+            root.set_attribute("status", status);
+            root.set_attribute("stop_reason", reason);
+            root.set_attribute("steps", static_cast<double>(steps));
+            root.set_attribute("t_final", t);
+            root.set_attribute("wall_s", wall_s);
+            file_->close();  // only a file whose every write reached the disk takes the final name
+          });
+  release_reserve(partial_);
+  if (std::rename(partial_.c_str(), path_.c_str()) != 0) {
+    failed_ = true;
+    throw WriteError(path_, "cannot rename " + partial_ + " to it: " + errno_text(errno));
+  }
   finished_ = true;
-  write_xdmf(path_, grid_, snapshots_);
+  try {
+    write_xdmf(path_, grid_, snapshots_);
+  } catch (const WriteError& e) {
+    throw WriteError(e.file(), e.cause() + " (" + path_ + " is complete; ParaView needs the .xmf beside it, which "
+                                           "fsiv report DIR or a run of the same scene writes again)");
+  }
 }
 
 }  // namespace fsiv

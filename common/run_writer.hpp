@@ -26,7 +26,19 @@
 ///                from (restart_state.hpp, fsiv run --restart)
 ///
 /// The file is written as RUN.h5.partial and renamed to RUN.h5 by `finish`; if the
-/// writer is destroyed unfinished (an exception), the partial file is removed.
+/// writer is destroyed unfinished (an exception), the partial file is removed, unless a
+/// write failed or `keep` was called.
+///
+/// A write that fails (no space left, quota, a file-size limit) loses nothing written
+/// before it. Each snapshot is written with the series up to it and flushed, so the file
+/// on disk always opens as of its last snapshot. Before each write the space it needs is
+/// reserved (write_error.hpp's reserve_space, from the last snapshot's size): if it is not
+/// there, nothing of the write is begun, the file records status "write_failed" and the
+/// reason, and closes whole; if a write fails part-way (a reservation too small, or a file
+/// system that cannot reserve), the file is abandoned as the last flush left it. Either
+/// way it keeps the name RUN.h5.partial and the writer throws WriteError, saying what the
+/// file holds. A run whose restart state could not be written cannot be continued with
+/// --restart: run it again.
 #include <memory>
 #include <string>
 #include <vector>
@@ -65,8 +77,20 @@ class RunWriter {
   /// Writes the series and the status, closes, renames, writes the XDMF sidecar.
   void finish(const std::string& status, const std::string& reason, long steps, double t, double wall_s);
   const std::string& path() const { return path_; }
+  /// Keeps the .partial file if the writer is destroyed unfinished (the run stopped for a
+  /// reason of its own, out of memory say: its snapshots stand).
+  void keep();
 
  private:
+  /// Reserves the space of a write of about `bytes`, then writes; on a WriteError records
+  /// what it can and rethrows it with what the file keeps (above).
+  template <class Write>
+  void guarded(long long bytes, Write&& write);
+  std::string kept() const;
+  void write_header(const Simulation& sim);
+  void flush_series();
+  void write_fields_now(const Grid& g, const VelocityField& vel, const CellField& p, double t, long step,
+                        bool last_good, const Simulation* extras);
   void write_fields(const Grid& g, const VelocityField& vel, const CellField& p, double t, long step,
                     bool last_good, const Simulation* extras);
 
@@ -91,7 +115,9 @@ class RunWriter {
   std::vector<std::string> names_;
   bool solid_present_ = false;  ///< the solid figures are among the series (with their units)
   std::vector<std::vector<double>> series_;
-  bool finished_ = false;
+  size_t series_flushed_ = 0;   ///< rows of series_ already in the file
+  long long snapshot_bytes_ = 0;  ///< what the last snapshot added to the file
+  bool finished_ = false, failed_ = false;
 };
 
 }  // namespace fsiv

@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "write_error.hpp"
+
 namespace fsiv {
 
 namespace {
@@ -23,16 +25,6 @@ std::string item(const std::string& h5, const std::string& dims, const std::stri
   return std::string("<DataItem Dimensions=\"") + dims + "\" NumberType=\"" + type + "\"" +
          (std::string(type) == "Float" ? " Precision=\"8\"" : "") + " Format=\"HDF\">" + h5 + ":" + path +
          "</DataItem>";
-}
-
-void write_then_rename(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".partial";
-  {
-    std::ofstream out(tmp);
-    out << text;
-    if (!out) throw std::runtime_error("cannot write " + tmp);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot rename " + tmp + " to " + path);
 }
 
 const char* head = "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n";
@@ -96,11 +88,11 @@ void write_xdmf(const std::string& h5_path, const Grid& grid, const std::vector<
   const size_t dot = h5_path.rfind(".h5");
   const std::string stem = h5_path.substr(0, dot == std::string::npos ? h5_path.size() : dot);
   const std::string h5 = basename(h5_path);
-  write_then_rename(stem + ".xmf", fluid_file(h5, grid, snapshots));
+  write_file(stem + ".xmf", fluid_file(h5, grid, snapshots));
   std::set<std::string> meshes;
   for (const XdmfSnapshot& s : snapshots)
     for (const SnapshotMesh& m : s.meshes) meshes.insert(m.name);
-  for (const std::string& mesh : meshes) write_then_rename(stem + "_" + mesh + ".xmf", mesh_file(h5, mesh, snapshots));
+  for (const std::string& mesh : meshes) write_file(stem + "_" + mesh + ".xmf", mesh_file(h5, mesh, snapshots));
 }
 
 }  // namespace fsiv

@@ -1,12 +1,15 @@
 #include "cli.hpp"
 
 #include <iostream>
+#include <sstream>
 #include <map>
+#include <new>
 
 #include "cli_commands.hpp"
 #include "cli_launcher.hpp"
 #include "run_writer.hpp"
 #include "stop_request.hpp"
+#include "write_error.hpp"
 
 namespace fsiv {
 
@@ -29,8 +32,9 @@ int cli_main(int argc, const char* const* argv) {
   add(add_report_command);
   add(add_collect_command);
   app.footer(
-      "Exit codes: 0 success, 1 a check failed, 2 bad input, 3 the simulation blew up, 130 or 143 stopped by\n"
-      "SIGINT or SIGTERM (after the step in progress; a second signal stops at once).");
+      "Exit codes: 0 success, 1 a check failed, 2 bad input, 3 the simulation blew up, 4 an output could not be\n"
+      "written (no space left, permission, quota), 5 out of memory, 130 or 143 stopped by SIGINT or SIGTERM (after\n"
+      "the step in progress; a second signal stops at once).");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -50,6 +54,13 @@ int cli_main(int argc, const char* const* argv) {
     save_submitted_command(s.dir, argc, argv);
     std::cout << s.message() << "\n";
     return exit_ok;
+  } catch (const WriteError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return exit_write_failed;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "error: out of memory (a bigger grid or scene than this machine holds; fsiv run --json reports "
+                 "what a run needed)\n";
+    return exit_out_of_memory;
   } catch (const StopRequested& stop) {
     std::cerr << "interrupted by signal " << stop.signal
               << ": each run in progress stopped after its current step and kept its state in its file\n";

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "cli.hpp"
@@ -18,6 +19,7 @@
 #include "study_runs.hpp"
 #include "scene.hpp"
 #include "solid_factory.hpp"
+#include "write_error.hpp"
 
 namespace fsiv {
 
@@ -190,18 +192,22 @@ int pair(const PairArgs& a) {
     if (res[k].reused && !a.quiet && !a.json)
       std::cout << fmt::format("reused     {} (complete, same scene; --fresh runs it again)\n", requests[k].out);
   bool blew_up = false;
+  int failed = exit_ok;  // the first run's code that stops the comparison, after both are reported
   for (size_t k = 0; k < res.size(); ++k) {
     if (res[k].exit_code == exit_ok || res[k].exit_code == exit_check_failed) continue;
     std::cerr << "the " << requests[k].backend << " run exited with " << res[k].exit_code << ":\n" << res[k].log;
-    if (res[k].exit_code != exit_blew_up) return exit_bad_input;
-    blew_up = true;
+    if (res[k].exit_code == exit_blew_up) blew_up = true;
+    else if (failed == exit_ok)
+      failed = res[k].exit_code == exit_write_failed || res[k].exit_code == exit_out_of_memory ? res[k].exit_code
+                                                                                              : exit_bad_input;
   }
+  if (failed != exit_ok) return failed;
   try {
     RunComparison c = compare_runs(requests[0].out, requests[1].out, {}, a.line);
     nlohmann::json j = comparison_json(c);
     j["scene"] = a.scene;
     j["sets"] = a.sets;
-      std::ofstream(dir + "/compare.json") << j.dump(2) << "\n";
+    write_file(dir + "/compare.json", j.dump(2) + "\n");
     if (a.json)
       std::cout << j.dump(2) << "\n";
     else if (!a.quiet)
@@ -248,7 +254,8 @@ CommandRunner add_pair_command(CLI::App& app) {
   c->add_flag("--quiet", a->quiet, "Print nothing but errors");
   c->footer("Writes OUT/sls.h5, OUT/zfm.h5 (+ .xmf), their logs, OUT/compare.json and OUT/report.html.\n"
             "A run whose file in OUT is complete, of the same resolved scene and newer than fsiv, is reused.\n"
-            "Exit codes: 0 ok, 2 bad input or a run failed to start, 3 a run blew up (compared up to its last snapshot).");
+            "Exit codes: 0 ok, 2 bad input or a run failed to start, 3 a run blew up (compared up to its last snapshot),\n"
+            "4 a run or this command could not write its output, 5 a run ran out of memory.");
   return [a] { return pair(*a); };
 }
 

@@ -17,6 +17,7 @@
 #include "convergence_study.hpp"
 #include "solid_factory.hpp"
 #include "study_tables.hpp"
+#include "write_error.hpp"
 
 namespace fsiv {
 
@@ -92,9 +93,9 @@ int converge(const ConvergeArgs& a) {
   const std::string tables = study_text(spec, result);
   nlohmann::json j = study_json(spec, result);
   j["table"] = tables;
-  std::ofstream(dir + "/converge.json") << j.dump(2) << "\n";
-  std::ofstream(dir + "/converge.md") << study_markdown(spec, result);
-  std::ofstream(dir + "/converge.tex") << study_latex(spec, result);
+  write_file(dir + "/converge.json", j.dump(2) + "\n");
+  write_file(dir + "/converge.md", study_markdown(spec, result));
+  write_file(dir + "/converge.tex", study_latex(spec, result));
   if (a.json)
     std::cout << j.dump(2) << "\n";
   else
@@ -106,7 +107,11 @@ int converge(const ConvergeArgs& a) {
     if (!a.no_report) std::cout << "report     " << dir << "/report.html\n";
   }
   bool failed = false;
-  for (const BackendStudy& s : result.backends) failed = failed || !s.failure.empty();
+  for (const BackendStudy& s : result.backends) {
+    failed = failed || !s.failure.empty();
+    for (const RunOutcome& r : s.runs)  // a run that could not write, or ran out of memory, says so
+      if (r.exit_code == exit_write_failed || r.exit_code == exit_out_of_memory) return r.exit_code;
+  }
   return failed ? exit_blew_up : exit_ok;
 }
 
@@ -154,7 +159,8 @@ CommandRunner add_converge_command(CLI::App& app) {
       "the line.\n"
       "Writes OUT/converge.json, converge.md and converge.tex (tables to paste), report.html. A level whose run file\n"
       "in OUT is complete, of the same resolved scene and newer than fsiv, is reused (--fresh runs it again).\n"
-      "Exit codes: 0 ok, 2 bad input, 3 a run failed.");
+      "Exit codes: 0 ok, 2 bad input, 3 a run failed, 4 a run or this command could not write its output, 5 a run\n"
+      "ran out of memory.");
   return [a] { return converge(*a); };
 }
 

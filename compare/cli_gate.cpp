@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -20,6 +21,7 @@
 #include "run_comparison.hpp"
 #include "study_runs.hpp"
 #include "study_tables.hpp"
+#include "write_error.hpp"
 
 namespace fsiv {
 
@@ -302,7 +304,7 @@ int gate(const GateArgs& a) {
   if (!a.junit.empty()) {
     double total = 0;
     for (const auto& r : results) total += r.seconds;
-    std::ofstream x(a.junit + ".partial");
+    std::ostringstream x;
     x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n"
       << fmt::format(" <testsuite name=\"fsiv gate {}\" tests=\"{}\" failures=\"{}\" time=\"{:.3f}\">\n",
                      xml_escape(a.file), gates.size(), failures, total);
@@ -319,9 +321,11 @@ int gate(const GateArgs& a) {
       x << ">\n   <failure message=\"" << xml_escape(what) << "\">" << xml_escape(r.message) << "</failure>\n  </testcase>\n";
     }
     x << " </testsuite>\n</testsuites>\n";
-    x.close();
-    std::filesystem::rename(a.junit + ".partial", a.junit);
+    write_file(a.junit, x.str());
   }
+  for (const auto& [key, run] : runs)  // a run that could not write, or ran out of memory: its own code
+    if (run.second.exit_code == exit_write_failed || run.second.exit_code == exit_out_of_memory)
+      return run.second.exit_code;
   return failures ? exit_check_failed : exit_ok;
 }
 
@@ -339,7 +343,8 @@ CommandRunner add_gate_command(CLI::App& app) {
   add_launcher_options(c, a->launcher);
   c->footer("Gate file format, metrics and bounds: compare/gate_file.hpp and the README.\n"
             "A run whose file in OUT is complete, of the same resolved scene and newer than fsiv, is reused.\n"
-            "Exit codes: 0 all gates pass, 1 a gate fails (or could not be evaluated), 2 a malformed gate file.");
+            "Exit codes: 0 all gates pass, 1 a gate fails (or could not be evaluated), 2 a malformed gate file, 4 a run\n"
+            "or this command could not write its output, 5 a run ran out of memory.");
   return [a] { return gate(*a); };
 }
 

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <iostream>
+#include <new>
 #include <nlohmann/json.hpp>
 
 #include "cli.hpp"
@@ -14,6 +15,7 @@
 #include "run_driver.hpp"
 #include "stop_request.hpp"
 #include "solid_factory.hpp"
+#include "write_error.hpp"
 
 namespace fsiv {
 
@@ -112,16 +114,22 @@ int run(const RunArgs& a) {
     }
   }
   std::unique_ptr<Simulation> sim;
+  std::string memory_note;  // the grid's needs, once the scene is read
   try {
     if (restart) {
       sim = restarted_simulation(a.restart, sets);
     } else {
       Scene scene = load_scene(a.scene, sets);
+      memory_note = ": " + memory_context(scene.grid);
       sim = std::make_unique<Simulation>(scene, make_solid(scene));
     }
   } catch (const SceneError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return exit_bad_input;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "error: " << source << ": out of memory while building the simulation (its fields, matrices and "
+              << "solid)" << memory_note << "\n";
+    return exit_out_of_memory;
   } catch (const std::exception& e) {
     std::cerr << "error: " << source << ": " << e.what() << "\n";
     return exit_bad_input;
@@ -133,6 +141,15 @@ int run(const RunArgs& a) {
   RunSummary s;
   try {
     s = run_simulation(*sim, opt);
+  } catch (const WriteError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return exit_write_failed;
+  } catch (const OutOfMemory& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return exit_out_of_memory;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "error: out of memory writing the run's output: " << memory_context(sim->grid()) << "\n";
+    return exit_out_of_memory;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return exit_bad_input;

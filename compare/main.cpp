@@ -10,6 +10,7 @@
 //   them and their options. See README.md for the scenes and the output layout.
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdlib>
 
 #include "cli.hpp"
@@ -28,5 +29,8 @@ int main(int argc, char** argv) {
     execv("/proc/self/exe", argv);  // returns only on failure: then run as we are
   }
   fsiv::install_stop_handlers();
+  // A write beyond a file-size limit (ulimit -f) fails with EFBIG, reported as a failed
+  // write (exit 4) with what the run file keeps, instead of killing fsiv with SIGXFSZ.
+  std::signal(SIGXFSZ, SIG_IGN);
   return fsiv::cli_main(argc, argv);
 }

@@ -20,6 +20,7 @@
 #include "process_pool.hpp"
 #include "run_writer.hpp"
 #include "stop_request.hpp"
+#include "write_error.hpp"
 
 namespace fsiv {
 
@@ -77,8 +78,9 @@ void write_resolved_scene(const RunRequest& r, const std::string& path) {
     for (size_t k = 0; k < refs->size() && k < sc.references.size(); ++k)
       if (toml::table* t = (*refs)[k].as_table())
         t->insert_or_assign("file", std::filesystem::absolute(sc.references[k].file).lexically_normal().string());
-  std::ofstream out(path);
+  std::ostringstream out;
   out << "# " << r.scene << " with its overrides, as its Slurm task runs it\n" << root << "\n";
+  write_file(path, out.str());
 }
 
 }  // namespace
