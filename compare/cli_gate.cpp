@@ -2,6 +2,7 @@
 // XML for CI systems.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <filesystem>
@@ -30,7 +31,7 @@ namespace {
 struct GateArgs {
   std::string file, junit, out;
   int jobs = default_jobs();
-  bool json = false, fresh = false;
+  bool json = false, fresh = false, check_bounds = false;
   LauncherArgs launcher;
 };
 
@@ -249,6 +250,18 @@ int gate(const GateArgs& a) {
     std::cerr << "error: " << e.what() << "\n";
     return exit_bad_input;
   }
+  if (a.check_bounds) {
+    int loose = 0;
+    for (const Gate& g : gates)
+      for (const std::string& p : bound_problems(g)) {
+        std::cout << fmt::format("{}:{}: {}: {}\n", a.file, g.line_number, g.name, p);
+        ++loose;
+      }
+    std::cout << fmt::format("{} of {} gates have bounds tied to their measured values\n",
+                             std::count_if(gates.begin(), gates.end(), [](const Gate& g) { return bound_problems(g).empty(); }),
+                             gates.size());
+    return loose ? exit_check_failed : exit_ok;
+  }
   std::string dir = a.out.empty() ? "gate-" + std::filesystem::path(a.file).stem().string() : a.out;
   std::vector<GateResult> results;
   int failures = 0;
@@ -340,6 +353,9 @@ CommandRunner add_gate_command(CLI::App& app) {
   c->add_option("--jobs", a->jobs, "Runs at once, the cores divided among them (default: 2 on two or more cores, else 1)")->check(CLI::Range(1, 64));
   c->add_flag("--json", a->json, "Print the results as JSON");
   c->add_flag("--fresh", a->fresh, "Run every gate's runs again even where OUT holds complete ones of the same scene");
+  c->add_flag("--check-bounds", a->check_bounds,
+              "Run nothing: report each gate whose bound has no measured value beside it, or is looser than 10 times "
+              "it without a why (exit 1 if any)");
   add_launcher_options(c, a->launcher);
   c->footer("Gate file format, metrics and bounds: compare/gate_file.hpp and the README.\n"
             "A run whose file in OUT is complete, of the same resolved scene and newer than fsiv, is reused.\n"

@@ -1,5 +1,7 @@
 #include "gate_file.hpp"
 
+#include <fmt/format.h>
+
 #include <toml++/toml.h>
 
 #include <algorithm>
@@ -114,7 +116,8 @@ std::vector<Gate> read_gate_file(const std::string& path) {
     };
     static const std::set<std::string> known{"name",  "scene", "backend", "set",  "metric",    "max",
                                              "min",   "ladder", "line",   "norm", "time",      "divide_by",
-                                             "refine", "dt",    "quantity", "reference", "order_range", "floor"};
+                                             "refine", "dt",    "quantity", "reference", "order_range", "floor",
+                                             "measured", "why"};
     for (const auto& [k, v] : *t)
       if (!known.count(std::string(k.str()))) fail(std::string(k.str()), "unknown key");
     g.name = string("name", true);
@@ -134,6 +137,8 @@ std::vector<Gate> read_gate_file(const std::string& path) {
     g.min = number("min");
     if (!g.max && !g.min) fail("max", "give a bound: max, min or both");
     if (g.max && g.min && *g.min > *g.max) fail("min", "is above max");
+    g.measured = number("measured");
+    g.why = string("why", false);
     g.divide_by = string("divide_by", false);
     if (!g.divide_by.empty() && !names.count(g.divide_by))
       fail("divide_by", "'" + g.divide_by + "' is not the name of an earlier gate");
@@ -183,6 +188,30 @@ std::vector<Gate> read_gate_file(const std::string& path) {
     }
     out.push_back(g);
   }
+  return out;
+}
+
+std::vector<std::string> bound_problems(const Gate& g) {
+  std::vector<std::string> out;
+  static const std::set<std::string> exact{"completed", "blew_up", "agree"};
+  if (exact.count(g.metric)) return out;
+  if (!g.measured) {
+    out.push_back("no measured value beside its bound");
+    return out;
+  }
+  const double m = *g.measured;
+  if ((g.max && m > *g.max) || (g.min && m < *g.min))
+    out.push_back(fmt::format("its measured value {:.4g} is outside its own bound", m));
+  if (!g.why.empty()) return out;
+  if (g.max && !g.min && m >= 0 && *g.max > 10 * m)
+    out.push_back(m > 0 ? fmt::format("max {:.3g} is {:.3g} times its measured {:.3g}: tighten it, or say why", *g.max,
+                                      *g.max / m, m)
+                        : fmt::format("max {:.3g} against a measured 0: say why, or bound it two-sided", *g.max));
+  if (g.min && !g.max && m > 0 && *g.min < 0.1 * m)
+    out.push_back(fmt::format("min {:.3g} is {:.3g} times below its measured {:.3g}: tighten it, or say why", *g.min,
+                              m / std::max(*g.min, 1e-300), m));
+  if (g.min && !g.max && *g.min <= 0 && m >= 0)
+    out.push_back(fmt::format("min {:.3g} cannot fail for a value that is never negative: bound it above", *g.min));
   return out;
 }
 

@@ -13,6 +13,14 @@
 ///   max     = 1e-3           # and/or min = ...
 ///   divide_by = "an earlier gate's name"   # optional: the value is this gate's metric
 ///                            # over that gate's value (a scaling check, e.g. a ratio)
+///   measured = 2.5e-14       # the value measured when the bound was set
+///   why     = "..."          # why a bound is looser than the rule below allows
+///
+/// A bound holds its measured value beside it and is tight around it (bound_problems):
+/// a max within 10 times the measured value, a min within a tenth of it, unless `why`
+/// says what makes a wider margin right (round-off that scales with the grid, a known
+/// oscillation); pass/fail metrics (completed, blew_up, agree) are exact. `fsiv gate
+/// --check-bounds` reports the gates that break this, without running them.
 ///
 /// Metrics of one run: completed (1 or 0), blew_up (1 if it stopped with exit 3),
 /// volume_change (|dV/V| at the end), max_volume_change, max_velocity_inside (at the end),
@@ -50,8 +58,13 @@ struct Gate {
   std::string refine = "grid", line, quantity, reference = "extrapolated", norm = "l2";
   double dt = 0, time = 0, floor = 0;
   std::optional<std::pair<double, double>> order_range;
+  std::optional<double> measured;
+  std::string why;
   long line_number = 0;
 };
+
+/// What is wrong with a gate's bounds against its measured value (empty: nothing).
+std::vector<std::string> bound_problems(const Gate& g);
 
 const std::vector<std::string>& run_metrics();
 const std::vector<std::string>& pair_metrics();

@@ -73,9 +73,48 @@ TEST_CASE("Orders: e = C h^p returns p, and Richardson recovers a known sequence
 }
 
 TEST_CASE("The shipped gate files parse, with their scenes found from the gate file's folder", "[metrics]") {
-  for (const char* name : {"ci", "paper", "paper_51", "stability"}) {
+  for (const char* name : {"ci", "paper", "paper_51", "stability", "verification"}) {
     std::vector<Gate> gates = read_gate_file(std::string(FSIV_SOURCE_DIR) + "/data/gates/" + name + ".toml");
     CHECK(gates.size() >= 6);
     for (const Gate& g : gates) CHECK(std::filesystem::exists(g.scene));
+  }
+}
+
+TEST_CASE("Gate bounds: a bound without its measured value, or ten times looser, is reported unless it says why",
+          "[metrics]") {
+  Gate g;
+  g.metric = "max_volume_change";
+  g.max = 1e-3;
+  CHECK(bound_problems(g).size() == 1);  // no measured value
+  g.measured = 2.5e-14;
+  REQUIRE(bound_problems(g).size() == 1);
+  CHECK(bound_problems(g)[0].find("times its measured") != std::string::npos);
+  g.max = 2e-13;
+  CHECK(bound_problems(g).empty());
+  g.measured = 3e-13;  // the measured value no longer holds its own bound
+  CHECK(bound_problems(g).size() == 1);
+  g.max = 1e-11;
+  g.why = "round-off";
+  CHECK(bound_problems(g).empty());
+  Gate order;
+  order.metric = "order";
+  order.measured = 2.145;
+  order.min = 0.1;
+  CHECK(bound_problems(order).size() == 1);  // a min far below what is measured
+  order.min = 1.8;
+  order.max = 2.4;
+  CHECK(bound_problems(order).empty());
+  Gate count;
+  count.metric = "remeshes";
+  count.measured = 0;
+  count.min = 0;
+  CHECK(bound_problems(count).size() == 1);  // min = 0 of a count cannot fail
+  Gate done;
+  done.metric = "completed";
+  done.min = 1;
+  CHECK(bound_problems(done).empty());  // pass/fail metrics are exact
+  for (const Gate& c : read_gate_file(std::string(FSIV_SOURCE_DIR) + "/data/gates/ci.toml")) {
+    INFO(c.name);
+    CHECK(bound_problems(c).empty());
   }
 }
