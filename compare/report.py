@@ -14,6 +14,7 @@ import html
 import json
 import os
 import sys
+import textwrap
 
 import matplotlib
 
@@ -177,8 +178,11 @@ def converge_plots(conv, out_h, out_cost):
     fig2, axes2 = plt.subplots(1, n, figsize=(4.5 * n, 4), squeeze=False)
     for col, name in enumerate(names):
         ax, ax2 = axes[0][col], axes2[0][col]
+        failures = []
         for backend, ladder in conv["ladders"].items():
             q = next((q for q in ladder.get("quantities", []) if q["quantity"] == name), None)
+            if q is not None and q.get("failure"):
+                failures.append("%s: %s" % (backend, q["failure"]))
             if q is None or q.get("failure"):
                 continue
             runs = ladder["runs"]
@@ -205,6 +209,10 @@ def converge_plots(conv, out_h, out_cost):
             band = q.get("band")
             if band is not None and band > 0:
                 ax.errorbar([h_all[-1]], [band], fmt="s", color=colour, ms=4, capsize=3)
+        for a in (ax, ax2):  # a quantity that could not be measured says why where its plot would be
+            if failures:
+                a.text(0.5, 0.5, textwrap.fill("; ".join(failures), 50), ha="center", va="center", fontsize=7,
+                       transform=a.transAxes)
         ax.set_xlabel("h (%s)" % conv.get("refine", "grid"))
         ax.set_title("%s\nagainst %s; squares: band U of the finest" % (name, conv.get("reference", "")), fontsize=8)
         ax2.set_xlabel("run time [s]")
