@@ -100,6 +100,11 @@ TEST_CASE("A full disk stops a run and a pair with exit 4, each file keeping wha
 }
 
 TEST_CASE("Memory that runs out is reported as such with exit 5, with what the grid needs", "[unit]") {
+#if defined(__SANITIZE_ADDRESS__)
+  WARN("AddressSanitizer reserves its shadow memory beyond any ulimit -v: the out-of-memory case runs in the Release "
+       "build only");
+  return;
+#endif
   const std::string dir = test::scratch_dir("fault_memory");
   const int code = fsiv_under("ulimit -v 300000",
                               "run " + test::scene_path("cavity_elastic_wall") +
