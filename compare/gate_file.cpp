@@ -207,7 +207,7 @@ std::vector<std::string> bound_problems(const Gate& g) {
     out.push_back(m > 0 ? fmt::format("max {:.3g} is {:.3g} times its measured {:.3g}: tighten it, or say why", *g.max,
                                       *g.max / m, m)
                         : fmt::format("max {:.3g} against a measured 0: say why, or bound it two-sided", *g.max));
-  if (g.min && !g.max && m > 0 && *g.min < 0.1 * m)
+  if (g.min && !g.max && *g.min > 0 && *g.min < 0.1 * m)
     out.push_back(fmt::format("min {:.3g} is {:.3g} times below its measured {:.3g}: tighten it, or say why", *g.min,
                               m / std::max(*g.min, 1e-300), m));
   if (g.min && !g.max && *g.min <= 0 && m >= 0)

@@ -37,7 +37,7 @@ EnergyHistory energy_history(const std::string& backend) {
 }
 
 void check(const EnergyHistory& h) {
-  CHECK(h.worst_rise <= 1e-3 * h.initial);
+  CHECK(h.worst_rise <= 1e-12 * h.initial);  // round-off only: measured 0 for both back-ends
   CHECK(h.peak_elastic > 1e-3 * h.initial);       // the disk takes up energy ...
   CHECK(h.final_elastic < 0.5 * h.peak_elastic);  // ... and gives it back
 }

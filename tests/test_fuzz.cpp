@@ -107,8 +107,7 @@ TEST_CASE("Fuzz: 200 mutated scenes end with a documented exit code, and a rejec
     REQUIRE_FALSE(WIFSIGNALED(*status));
     REQUIRE(WIFEXITED(*status));
     const int code = WEXITSTATUS(*status);
-    CHECK(code >= 0);
-    CHECK(code <= 3);
+    CHECK(code <= 3);  // 0 to 3: a write failure (4) or memory (5) would be the machine's, not the scene's
     if (code == 2) {
       ++rejected;
       std::vector<std::string> left;

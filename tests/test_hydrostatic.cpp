@@ -22,7 +22,9 @@ TEST_CASE("Two layers at rest, density ratio 1000: no spurious current over 100 
   }
   std::printf("hydrostatic layers: %d steps, max |u| over the run = %.3e\n", steps, worst);
   CHECK(steps == 100);
-  CHECK(worst <= 1e-8);
+  // Measured 1.0e-14: round-off of the pressure solve at a density ratio of 1000 (its
+  // CHOLMOD factor's BLAS kernels differ between CPUs, hence ten times above it).
+  CHECK(worst <= 1e-13);
   // The pressure carries the weight of the column: p(bottom) - p(top) = g (rho_h + rho_l) / 2.
   const Grid& g = sim.grid();
   double jump = sim.pressure()(g.nx / 2, 0) - sim.pressure()(g.nx / 2, g.ny - 1);
@@ -40,7 +42,7 @@ TEST_CASE("Open tank: an outflow top fixes p = 0 there and the layers stay at re
   double expected = 9.81 * (1.0 * 0.5 + 1000.0 * (0.5 - 0.5 * g.dy));
   std::printf("open tank: max |u| = %.3e, p(bottom cell) = %.6f (hydrostatic %.6f)\n", worst,
               sim.pressure()(g.nx / 2, 0), expected);
-  CHECK(worst <= 1e-8);
+  CHECK(worst <= 1e-13);  // measured 8.9e-18
   CHECK(sim.pressure()(g.nx / 2, 0) == Approx(expected).epsilon(0.01));
   CHECK(std::fabs(sim.pressure()(g.nx / 2, g.ny - 1) - 9.81 * 0.5 * g.dy) <= 0.05);
 }

@@ -265,8 +265,11 @@ TEST_CASE("Axisymmetric rigid translation along the axis: no stress and no volum
     std::printf("axisymmetric translation %s, 32^2: max |sigma| / mu_s = %.3e, volume drift %.3e, displacement %.4f\n",
                 backend.c_str(), stress, drift, d.max_displacement);
     INFO(backend);
-    CHECK(stress <= 1e-2);
-    CHECK(drift <= 1e-3);
+    // Measured: SLS 1.16e-3 and 3.7e-8 (its map's advection error), ZFM 2.7e-10 and 8.8e-14
+    // (round-off, the bound ten times above it as its node count grows).
+    const bool sls = backend == "sls";
+    CHECK(stress <= (sls ? 5e-3 : 3e-9));
+    CHECK(drift <= (sls ? 3e-7 : 1e-12));
     CHECK(d.max_displacement == Approx(0.2).epsilon(0.02));
   }
 }
@@ -286,8 +289,10 @@ TEST_CASE("Planar rigid translation across a periodic box: no stress and no area
     std::printf("planar translation %s, 64^2: max |sigma| / mu_s = %.3e, area drift %.3e\n", backend.c_str(), stress,
                 drift);
     INFO(backend);
-    CHECK(stress <= 1e-2);
-    CHECK(drift <= 1e-3);
+    // Measured: SLS 5.5e-4 and 5.5e-9 (its map's advection error), ZFM 3.4e-8 and 3.2e-12.
+    const bool sls = backend == "sls";
+    CHECK(stress <= (sls ? 3e-3 : 3e-7));
+    CHECK(drift <= (sls ? 5e-8 : 3e-11));
   }
 }
 
@@ -382,8 +387,9 @@ TEST_CASE("The droplet case, coarse: both back-ends complete and their curves ag
               worst_zfm);
   CHECK(sls.completed);
   CHECK(zfm.completed);
-  CHECK(sls.volume_change < 1e-2);
-  CHECK(zfm.volume_change < 1e-2);
+  // Measured 2.2e-6 (SLS, its volume correction) and 2.9e-4 (ZFM, across its re-meshes).
+  CHECK(sls.volume_change < 2e-5);
+  CHECK(zfm.volume_change < 2e-3);
   CHECK(worst_before <= 0.01);
 }
 

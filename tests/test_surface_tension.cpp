@@ -45,14 +45,14 @@ DropResult static_drop(int n, bool axisymmetric) {
 
 }  // namespace
 
-TEST_CASE("Static drop: Laplace jump within 2 % at R/dx = 16, planar and axisymmetric", "[surface_tension]") {
+TEST_CASE("Static drop: Laplace jump within 0.2 % at R/dx = 16, planar and axisymmetric", "[surface_tension]") {
   const double R = 0.4, sigma = 1.0;
   for (bool axi : {false, true}) {
     DropResult r = static_drop(40, axi);
     double exact = (axi ? 2.0 : 1.0) * sigma / R;
     std::printf("static drop %s, 40^2 (R/dx = 16): p_in - p_out = %.4f, Laplace %.4f, error %.2f %%\n",
                 axi ? "axisymmetric" : "planar", r.jump, exact, 100 * (r.jump / exact - 1));
-    CHECK(r.jump == Approx(exact).epsilon(0.02));
+    CHECK(r.jump == Approx(exact).epsilon(0.002));  // measured -0.02 % and -0.01 %
   }
 }
 
