@@ -141,13 +141,13 @@ void RunWriter::write_header(const Simulation& sim) {
 }
 
 RunWriter::~RunWriter() {
-  if (!finished_ && !failed_) {
+  if (!finished_ && !failed_ && !keep_) {
     file_.reset();
     std::remove(partial_.c_str());
   }
 }
 
-void RunWriter::keep() { failed_ = true; }
+void RunWriter::keep() { keep_ = true; }
 
 template <class Write>
 void RunWriter::guarded(long long bytes, Write&& write) {

@@ -117,7 +117,7 @@ class RunWriter {
   std::vector<std::vector<double>> series_;
   size_t series_flushed_ = 0;   ///< rows of series_ already in the file
   long long snapshot_bytes_ = 0;  ///< what the last snapshot added to the file
-  bool finished_ = false, failed_ = false;
+  bool finished_ = false, failed_ = false, keep_ = false;
 };
 
 }  // namespace fsiv
