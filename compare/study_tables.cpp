@@ -40,15 +40,29 @@ double reported_order(const QuantityStudy& q) {
   return q.orders.h.size() >= 2 ? q.orders.least_squares : q.estimate.order;
 }
 
+namespace {
+
+/// h_k / h_{k+1} of the ladder's levels, coarse to fine (empty before any level ran).
+std::vector<double> refinement_ratios(const StudyResult& result) {
+  std::vector<double> r;
+  if (result.backends.empty()) return r;
+  const std::vector<LadderLevel>& l = result.backends.front().levels;
+  for (size_t k = 0; k + 1 < l.size(); ++k) r.push_back(l[k].h / l[k + 1].h);
+  return r;
+}
+
+}  // namespace
+
 std::string study_text(const StudySpec& spec, const StudyResult& result) {
   std::ostringstream out;
-  out << fmt::format("ladder: {} = {}; reference: {}\n", spec.ladder.parameter_name(),
-                     [&] {
-                       std::string s;
-                       for (double v : spec.ladder.values) s += (s.empty() ? "" : ", ") + fmt::format("{:g}", v);
-                       return s;
-                     }(),
-                     spec.reference.text);
+  auto listed = [](const std::vector<double>& v, const char* format) {
+    std::string s;
+    for (double x : v) s += (s.empty() ? "" : ", ") + fmt::format(fmt::runtime(format), x);
+    return s;
+  };
+  const std::vector<double> ratios = refinement_ratios(result);
+  out << fmt::format("ladder: {} = {}{}; reference: {}\n", spec.ladder.parameter_name(), listed(spec.ladder.values, "{:g}"),
+                     ratios.empty() ? "" : " (refinement ratios " + listed(ratios, "{:.3g}") + ")", spec.reference.text);
   for (const std::string& w : result.warnings) out << "warning: " << w << "\n";
   for (const BackendStudy& b : result.backends) {
     if (!b.failure.empty()) {
@@ -116,6 +130,7 @@ nlohmann::json study_json(const StudySpec& spec, const StudyResult& result) {
                    {"reference", spec.reference.text},
                    {"norm", spec.norm},
                    {"order_range", {spec.range.min, spec.range.max}},
+                   {"refinement_ratios", refinement_ratios(result)},
                    {"warnings", result.warnings}};
   if (!spec.quantities.empty()) j["metric"] = what_error(spec, spec.quantities.front()) + " of " + spec.quantities.front().text;
   for (const BackendStudy& b : result.backends) {
