@@ -21,19 +21,25 @@ std::vector<double> parse_ladder_values(const std::string& text, const std::stri
   std::stringstream in(text);
   for (std::string c; std::getline(in, c, ',');) {
     if (c.empty()) continue;
-    size_t used = 0;
-    double v = 0;
-    try {
-      v = std::stod(c, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != c.size() || !std::isfinite(v))
+    const std::optional<double> v = parse_finite(c);
+    if (!v)
       throw std::invalid_argument(option + ": '" + c + "' is not a number; give the levels comma-separated, coarse "
                                   "to fine, e.g. 51,101,201");
-    values.push_back(v);
+    values.push_back(*v);
   }
   return values;
+}
+
+std::optional<double> parse_finite(const std::string& text) {
+  size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(v)) return std::nullopt;
+  return v;
 }
 
 std::vector<LadderLevel> ladder_levels(const Scene& base, const LadderSpec& spec) {

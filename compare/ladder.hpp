@@ -14,6 +14,7 @@
 ///          is the smaller of the space and time orders.
 ///   KEY    any numeric scene key (e.g. interface.half_width): KEY = value; h = value.
 /// Values are given coarse to fine: cell counts increasing, the other values decreasing.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -45,5 +46,8 @@ std::vector<LadderLevel> ladder_levels(const Scene& base, const std::vector<int>
 /// Parses "16,32,64" (cells) or "0.02,0.01,0.005"; throws std::invalid_argument naming
 /// the entry that is not a number.
 std::vector<double> parse_ladder_values(const std::string& text, const std::string& option);
+
+/// `text` as a finite number if the whole of it is one (study inputs: levels, quantities).
+std::optional<double> parse_finite(const std::string& text);
 
 }  // namespace fsiv

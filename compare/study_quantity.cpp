@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "damped_oscillation.hpp"
+#include "ladder.hpp"
 #include "material_point.hpp"
 
 namespace fsiv {
@@ -19,16 +20,9 @@ const char* grammar =
     "material_y@(X0,Y0)";
 
 double number(const std::string& text, const std::string& whole) {
-  size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || !std::isfinite(v))
-    throw std::invalid_argument("'" + whole + "': '" + text + "' is not a number; " + grammar);
-  return v;
+  const std::optional<double> v = parse_finite(text);
+  if (!v) throw std::invalid_argument("'" + whole + "': '" + text + "' is not a number; " + grammar);
+  return *v;
 }
 
 std::vector<std::string> split_on(const std::string& text, char sep) {
