@@ -360,7 +360,8 @@ double measure_error(const QuantitySpec& q, const Measure& a, const ExactField& 
   phi.reserve(static_cast<size_t>(fine.nx) * static_cast<size_t>(fine.ny));
   for (int j = 0; j < fine.ny; ++j)
     for (int i = 0; i < fine.nx; ++i) phi.push_back(exact(fine.x_cell(i), fine.y_cell(j), a.t));
-  Measure e = a;
+  Measure e;  // only its contours are compared
+  e.t = a.t;
   e.grid = fine;
   e.contours = zero_contours(fine, phi);
   if (e.contours.empty()) throw std::invalid_argument("the exact level set has no zero contour in the domain");
